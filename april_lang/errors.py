@@ -1,0 +1,83 @@
+"""Diagnostics: compile errors and runtime errors with source positions (SPEC §5).
+
+    FILE:LINE:COL: error: MESSAGE            (compile, exit status 1)
+    FILE:LINE:COL: runtime error: MESSAGE    (run, exit status 3; safety stops 4)
+
+each followed by the source line and a caret under the column, and for runtime
+errors the chain of APRIL procedure calls, innermost first.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+from april_lang.ast import Pos
+
+EXIT_OK = 0
+EXIT_COMPILE = 1
+EXIT_USAGE = 2
+EXIT_RUNTIME = 3
+EXIT_SAFETY = 4
+
+
+@dataclass
+class Diagnostic:
+    pos: Pos
+    message: str
+
+
+class CompileErrors(Exception):
+    """One or more compile errors of one source file, in source order."""
+
+    def __init__(self, diagnostics: list[Diagnostic]):
+        super().__init__("; ".join(f"{d.pos}: {d.message}" for d in diagnostics))
+        self.diagnostics = sorted(diagnostics, key=lambda d: (d.pos.line, d.pos.col))
+
+
+@dataclass
+class CallSite:
+    """One frame of the APRIL call chain: the procedure running and where it was."""
+
+    proc: str
+    pos: Pos
+
+
+@dataclass
+class AprilRuntimeError(Exception):
+    """A runtime check failed (index, range, CASE, division, NIL, overflow, depth, ...)."""
+
+    pos: Pos
+    message: str
+    chain: list[CallSite] = field(default_factory=list)  # innermost first
+    exit_status: int = EXIT_RUNTIME
+
+    def __str__(self) -> str:
+        return f"{self.pos}: {self.message}"
+
+
+class Halt(Exception):
+    """HALT was executed: the program ends (exit status 0, as gm2's HALT without a code)."""
+
+
+def source_excerpt(source: str, pos: Pos) -> str:
+    """The source line at pos and a caret under its column."""
+    lines = source.splitlines()
+    if not 1 <= pos.line <= len(lines):
+        return ""
+    text = lines[pos.line - 1].expandtabs(1)
+    caret = " " * max(pos.col - 1, 0) + "^"
+    return f"  {text}\n  {caret}\n"
+
+
+def format_compile_error(filename: str, source: str, diag: Diagnostic) -> str:
+    return f"{filename}:{diag.pos.line}:{diag.pos.col}: error: {diag.message}\n" + source_excerpt(
+        source, diag.pos
+    )
+
+
+def format_runtime_error(filename: str, source: str, err: AprilRuntimeError) -> str:
+    text = f"{filename}:{err.pos.line}:{err.pos.col}: runtime error: {err.message}\n"
+    text += source_excerpt(source, err.pos)
+    for site in err.chain:
+        text += f"  in {site.proc} at {filename}:{site.pos.line}:{site.pos.col}\n"
+    return text

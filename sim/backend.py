@@ -1,0 +1,127 @@
+"""The narrow interface between the APRIL runtime and a robot.
+
+The runtime (``april_lang/runtime``) talks to the arm and its sensors only
+through this protocol, so that a real PUMA 560 with a real MK-II controller
+could take the simulator's place. It is what the paper's VAX saw over its
+serial lines: the SUPERVISOR line (joint state, joint motion orders), the ALTER
+line (a Cartesian velocity correction applied every control period) and the
+OSIRIS sensor processors (force/torque, infrared, ultrasound readings).
+
+Units at this interface are SI: metres, radians, seconds, newtons, N·m. The
+language's mm and degrees are the runtime's business. Frames are 4×4
+homogeneous numpy arrays; twists and wrenches are 6-vectors (linear first).
+
+Nothing here imports the language: sim/ is usable on its own.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+
+IR_NAMES: tuple[str, ...] = ("RF", "LF", "RC", "LC", "RE", "LE")
+
+
+@dataclass(frozen=True)
+class ToolInfo:
+    """A tool the gripper can hold (``Equip``)."""
+
+    name: str
+    tip: np.ndarray  # 4×4: the tool tip (PegTip) relative to the flange
+    mass: float  # kg, what the force sensor carries beyond its own mounting plate (gripper + tool)
+    com: np.ndarray  # 3-vector: centre of mass of that load, in the force sensor frame, m
+
+
+@runtime_checkable
+class RobotBackend(Protocol):
+    """A 6-axis arm with a wrist force/torque sensor, six IR sensors and an ultrasonic sensor."""
+
+    # ---------------------------------------------------------- time
+    def time(self) -> float:
+        """Seconds since the backend was started or reset."""
+
+    def step(self, dt: float) -> None:
+        """Advance by dt seconds (rounded to whole servo/physics ticks), applying the current commands."""
+
+    @property
+    def tick(self) -> float:
+        """The servo (physics) period in seconds; step(dt) runs round(dt / tick) ticks."""
+
+    # ---------------------------------------------------------- arm state
+    def joint_positions(self) -> np.ndarray:
+        """Measured joint angles (6,), rad, with the standard-DH meaning of puma560.md."""
+
+    def joint_velocities(self) -> np.ndarray:
+        """Measured joint velocities (6,), rad/s."""
+
+    def joint_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) joint limits (6,), rad."""
+
+    def velocity_limits(self) -> np.ndarray:
+        """Largest joint speeds the servo will command (6,), rad/s."""
+
+    def flange_pose(self) -> np.ndarray:
+        """The flange (DH frame 6) in the world, 4×4, m."""
+
+    def jacobian(self) -> np.ndarray:
+        """6×6 geometric Jacobian of the flange origin in world axes at the measured joints:
+        [v; ω] = J · q̇."""
+
+    # ---------------------------------------------------------- commands (the MK-II)
+    def command_joints(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
+        """Servo set-point: joint angles (6,) rad and optional feed-forward velocities rad/s.
+        Cancels any Cartesian velocity command."""
+
+    def command_cartesian_velocity(self, twist: np.ndarray) -> None:
+        """The ALTER channel: a world-frame twist of the flange (v m/s about the flange
+        origin, ω rad/s), held until the next command; the controller turns it into joint
+        motion every servo tick (with its own Jacobian and joint-speed limits)."""
+
+    def hold(self) -> None:
+        """Stop: zero velocity, hold the present measured pose."""
+
+    # ---------------------------------------------------------- tools
+    def tools(self) -> dict[str, ToolInfo]:
+        """The tools the changer offers, by name ("peg", "sharp_peg", "none")."""
+
+    def equip(self, name: str) -> ToolInfo:
+        """Change the tool; the force sensor's load changes with it."""
+
+    def equipped(self) -> ToolInfo:
+        """The tool held now."""
+
+    def sensor_frame(self) -> np.ndarray:
+        """The force sensor frame relative to the flange, 4×4."""
+
+    def gripper_frame(self) -> np.ndarray:
+        """ToolRef: the end of the gripper where the IR sensors look out, relative to the flange."""
+
+    # ---------------------------------------------------------- sensors
+    def read_force(self) -> np.ndarray:
+        """The raw wrist reading F = K·S (6,), N and N·m, in the sensor frame: the wrench the
+        sensor's load applies to the sensor, including the tool's weight and any contact.
+        Sign: the force the tool applies to its environment (pressing along the sensor's +Z
+        on a surface gives fz > 0)."""
+
+    def read_ir(self) -> np.ndarray:
+        """Raw IR readings (6,), in IR_NAMES order, in the sensor's own output unit
+        (a received intensity, 0 when nothing reflects). Rays are cast only here."""
+
+    def ir_calibration(self, material: str) -> tuple[np.ndarray, np.ndarray]:
+        """The calibration curve for a surface material: (readings increasing, distances m),
+        measured at normal incidence, for interpolating a reading back to a distance."""
+
+    def ir_materials(self) -> list[str]:
+        """Surface materials with a calibration curve; the first is the contour block's."""
+
+    def ir_max_range(self) -> float:
+        """Largest distance (m) the IR sensors report; beyond it they read no echo."""
+
+    def read_ultrasound(self) -> float | None:
+        """Ultrasonic range in m, or None (no echo, or inside the dead zone)."""
+
+    # ---------------------------------------------------------- world model
+    def objects(self) -> dict[str, np.ndarray]:
+        """Named objects of the cell and their frames in the world (4×4, m)."""
