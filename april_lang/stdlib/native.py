@@ -1,0 +1,92 @@
+"""Native modules: library modules implemented in Python that programs import.
+
+A native module is its interface, written as a Modula-2 DEFINITION MODULE (the
+checker reads it exactly as it would read any module's interface, and the
+reference docs are generated from it), plus a table of Python procedures that
+implement each PROCEDURE of the interface.
+
+Calling convention (the VM's side of the contract):
+    impl(ctx, *args) -> result or None
+- ``ctx`` is the NativeContext of the running program.
+- Values: INTEGER, CARDINAL -> int; REAL, LONGREAL -> float; BOOLEAN -> bool;
+  CHAR -> str of length 1; ARRAY OF CHAR -> str (up to the first 0C);
+  an enumeration -> its ordinal (int); a SET -> int bit mask; an opaque type
+  (``TYPE FRAME;`` in the interface) -> any Python object the module made.
+  Opaque values are treated as immutable (a procedure that changes one through a
+  VAR parameter stores a new object), so assignment copies, as SPEC §3 wants.
+- A VAR parameter arrives as a Ref: ``ref.get()`` and ``ref.set(value)``.
+- Failures: raise april_lang.runtime.errors.RuntimeFault (a runtime error at the
+  call's position, exit 3) or SafetyStop (exit 4); the VM adds the position and the
+  APRIL call chain. Never let another exception escape.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any, Protocol
+
+
+class Ref(Protocol):
+    """A VAR parameter as a native procedure sees it."""
+
+    def get(self) -> Any: ...
+
+    def set(self, value: Any) -> None: ...
+
+
+@dataclass
+class ArgInfo:
+    """What a native module's compile-time check sees of one actual argument."""
+
+    type_name: str  # the argument's type as written in interfaces: "FORCE", "REAL", "SENSOR", ...
+    const_value: Any  # its value when it is a compile-time constant, else None
+    is_const: bool
+
+
+@dataclass
+class NativeModule:
+    name: str
+    interface: str  # DEFINITION MODULE <name>; ... END <name>.
+    procs: dict[str, Callable[..., Any]]
+    # Constants whose type is one of the interface's opaque types (a CONST declaration
+    # cannot write them): name -> (value, type name), e.g. "ForceSensor": (0, "SENSOR").
+    constants: dict[str, tuple[Any, str]] = field(default_factory=dict)
+    # Exported read-only variables whose value the module computes at each access:
+    # name -> getter(ctx). They must also be declared as VARs in the interface.
+    variables: dict[str, Callable[[Any], Any]] = field(default_factory=dict)
+    # A parameter whose declared type is a key here accepts an argument of any of the
+    # member types (SETPOINT = FORCE or DISTANCES for CompMove). Declare the key as an
+    # opaque type in the interface.
+    unions: dict[str, tuple[str, ...]] = field(default_factory=dict)
+    # Extra compile-time checks of a call, after the signature checks passed:
+    # proc name -> check(args) returning (argument index, message) pairs, empty when fine.
+    checks: dict[str, Callable[[list[ArgInfo]], list[tuple[int, str]]]] = field(default_factory=dict)
+
+
+@dataclass
+class NativeContext:
+    """What native procedures may use of the running program's world."""
+
+    write: Callable[[str], None]  # program output (standard output, or the REPL's)
+    read_line: Callable[[], str | None]  # standard input, one line, None at end of input
+    seed: int = 0
+    # The robot runtime, made on first use so that plain programs never start a simulator.
+    make_robot: Callable[[], Any] | None = None
+    robot_instance: Any = None
+    # The source position (line, col) of the native call being executed; the VM sets it
+    # before each native call so that traces can name the program line.
+    line: int = 0
+    col: int = 0
+    # Per-module state of native modules (InOut's Done, Storage's heap, ...), by module name.
+    state: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def robot(self) -> Any:
+        if self.robot_instance is None:
+            if self.make_robot is None:
+                from april_lang.runtime.errors import RuntimeFault
+
+                raise RuntimeFault("no robot is connected in this session")
+            self.robot_instance = self.make_robot()
+        return self.robot_instance
