@@ -401,6 +401,7 @@ class Module(Node):
     decls: list[Decl]
     body: list[Stmt] | None
     end_name: Ident
+    implementation: bool = False  # IMPLEMENTATION MODULE (the body of a definition module)
 
 
 @dataclass(eq=False)

@@ -1,0 +1,1477 @@
+"""The checker: names, types and constants of a program module (Oberon ORB/ORP style).
+
+It walks the AST once, resolves every name through a chain of scopes, computes the
+type of every expression, folds constant expressions, and records what the compiler
+needs in the tree's annotation fields (``type``, ``symbol``, ``const_value``) and in a
+few extra attributes (documented where they are set). Errors are collected, several
+per file; an expression whose type is wrong gets the type ERROR, which is compatible
+with everything, so one mistake reports once.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from april_lang import ast as A
+from april_lang import types as T
+from april_lang.errors import CompileErrors, Diagnostic
+from april_lang.stdlib.native import ArgInfo, NativeModule
+from april_lang.symbols import (
+    ConstSym,
+    ModuleSym,
+    ProcSym,
+    Scope,
+    StdProcSym,
+    Symbol,
+    TypeSym,
+    VarSym,
+)
+
+ERROR = T.Basic("<error>", "error")
+# The result of ORD, HIGH, TRUNC and bare-literal subranges: a whole number compatible with
+# both INTEGER and CARDINAL, as gm2 -fpim accepts it.
+WHOLE = T.Basic("CARDINAL", "zz")
+
+STD_PROCS = (
+    "ABS CAP CHR FLOAT HIGH MAX MIN ODD ORD TRUNC VAL INC DEC INCL EXCL NEW DISPOSE HALT SIZE TSIZE"
+).split()
+
+
+@dataclass
+class WithField:
+    """A Name that denotes a field of the record of an enclosing WITH."""
+
+    slot: VarSym  # the hidden variable holding the record
+    field: T.RecordField
+
+
+@dataclass
+class ModuleInfo:
+    """What the checker hands to the compiler besides the annotated tree."""
+
+    name: str
+    scope: Scope
+    procs: list[ProcSym] = field(default_factory=list)
+    natives: dict[str, NativeModule] = field(default_factory=dict)
+
+
+def universe() -> Scope:
+    scope = Scope("universe", -1)
+    for t in (T.INTEGER, T.CARDINAL, T.REAL, T.LONGREAL, T.BOOLEAN, T.CHAR, T.BITSET, T.PROC, T.LONGINT):
+        scope.symbols[t.name] = TypeSym(t.name, None, t)
+    scope.symbols["TRUE"] = ConstSym("TRUE", None, T.BOOLEAN, True)
+    scope.symbols["FALSE"] = ConstSym("FALSE", None, T.BOOLEAN, False)
+    scope.symbols["NIL"] = ConstSym("NIL", None, T.NILTYPE, None)
+    for name in STD_PROCS:
+        scope.symbols[name] = StdProcSym(name, None)
+    return scope
+
+
+# Parsed interfaces of native modules, by module name (parsing them is the slow part).
+_interface_cache: dict[str, A.DefinitionModule] = {}
+
+
+def parse_interface(mod: NativeModule) -> A.DefinitionModule:
+    tree = _interface_cache.get(mod.name)
+    if tree is None:
+        from april_lang.parser import parse_definition
+
+        tree = parse_definition(mod.interface, f"<{mod.name}.def>")
+        _interface_cache[mod.name] = tree
+    return tree
+
+
+def m2_div(a: int, b: int) -> int:
+    """DIV as gm2 computes it: the quotient of the Euclidean division (MOD is never negative)."""
+    return (a - m2_mod(a, b)) // b
+
+
+def m2_mod(a: int, b: int) -> int:
+    return a % abs(b)
+
+
+class Checker:
+    def __init__(self, natives: dict[str, NativeModule] | None = None):
+        if natives is None:
+            from april_lang.stdlib import registry
+
+            natives = registry()
+        self.natives = natives
+        self.errors: list[Diagnostic] = []
+        self.universe = universe()
+        self.modules: dict[str, ModuleSym] = {}
+        self.info: ModuleInfo | None = None
+        self.scope: Scope = self.universe
+        self.proc: ProcSym | None = None  # the procedure whose body is being checked
+        self.loop_depth = 0
+        self.withs: list[tuple[T.Record, VarSym]] = []
+        self.imported_storage: set[str] = set()
+
+    # ------------------------------------------------------------ errors
+
+    def error(self, pos: A.Pos, message: str) -> None:
+        if any(d.pos == pos and d.message == message for d in self.errors):
+            return
+        self.errors.append(Diagnostic(pos, message))
+
+    # ------------------------------------------------------------ modules
+
+    def check_module(self, mod: A.Module) -> ModuleInfo:
+        self.scope = Scope(mod.name.name, 0, self.universe)
+        self.info = ModuleInfo(mod.name.name, self.scope)
+        if mod.end_name.name != mod.name.name:
+            self.error(mod.end_name.pos, f"module name at END is {mod.end_name.name}, expected {mod.name.name}")
+        for imp in mod.imports:
+            self.import_(imp)
+        self.declarations(mod.decls)
+        if mod.body:
+            self.statements(mod.body)
+        if self.errors:
+            raise CompileErrors(self.errors)
+        return self.info
+
+    def begin_session(self, name: str = "REPL") -> ModuleInfo:
+        """For the REPL: an empty module scope that later inputs extend."""
+        self.scope = Scope(name, 0, self.universe)
+        self.info = ModuleInfo(name, self.scope)
+        return self.info
+
+    def load_module(self, name: str, pos: A.Pos) -> ModuleSym | None:
+        if name in self.modules:
+            return self.modules[name]
+        native = self.natives.get(name)
+        if native is None:
+            self.error(pos, f"unknown module {name}")
+            return None
+        try:
+            tree = parse_interface(native)
+        except CompileErrors as e:
+            self.error(pos, f"interface of module {name} does not compile: {e}")
+            return None
+        modsym = ModuleSym(name, pos)
+        saved_scope, saved_proc = self.scope, self.proc
+        # The interface is checked in its own scope; its errors are the library's fault.
+        self.scope = Scope(name, 0, self.universe)
+        self.proc = None
+        for imp in tree.imports:
+            self.import_(imp)
+        for key in native.unions:
+            pass  # union types are declared opaque in the interface; handled below
+        for decl in tree.decls:
+            if isinstance(decl, A.TypeDecl) and decl.typ is None:
+                members = native.unions.get(decl.name.name, ())
+                t = T.Opaque(decl.name.name, name, tuple(members))
+                self.scope.symbols[decl.name.name] = TypeSym(decl.name.name, decl.pos, t)
+            elif isinstance(decl, A.ProcForward):
+                ptype = self.proc_heading_type(decl.heading)
+                sym = ProcSym(decl.heading.name.name, decl.pos, ptype, 1, f"{name}.{decl.heading.name.name}")
+                sym.native_module = name
+                sym.param_names = [n.name for fp in decl.heading.params for n in fp.names]
+                if sym.name not in native.procs:
+                    self.error(pos, f"module {name} does not implement {sym.name}")
+                self.scope.symbols[sym.name] = sym
+            elif isinstance(decl, A.VarDecl):
+                t = self.type_expr(decl.typ)
+                for n in decl.names:
+                    v = VarSym(n.name, n.pos, t, 0, -1, native_module=name)
+                    self.scope.symbols[n.name] = v
+            else:
+                self.declaration(decl)
+        for cname, (value, tname) in native.constants.items():
+            tsym = self.scope.symbols.get(tname) or self.universe.symbols.get(tname)
+            ctype = tsym.type if isinstance(tsym, TypeSym) else ERROR
+            self.scope.symbols[cname] = ConstSym(cname, None, ctype, value)
+        # Union types: resolve member names to the opaque types now that all are declared.
+        for sym in self.scope.symbols.values():
+            if isinstance(sym, TypeSym) and isinstance(sym.type, T.Opaque) and sym.type.members:
+                sym.type.member_types = [  # type: ignore[attr-defined]
+                    self.scope.symbols[m].type for m in sym.type.members if m in self.scope.symbols
+                ]
+        modsym.exports = {k: v for k, v in self.scope.symbols.items() if v.pos is not None or k in native.constants}
+        for k, v in self.scope.symbols.items():
+            if isinstance(v, TypeSym | ConstSym | ProcSym | VarSym):
+                modsym.exports[k] = v
+        self.scope, self.proc = saved_scope, saved_proc
+        self.modules[name] = modsym
+        assert self.info is not None
+        self.info.natives[name] = native
+        return modsym
+
+    def import_(self, imp: A.Import) -> None:
+        if imp.module is None:
+            for n in imp.names:
+                modsym = self.load_module(n.name, n.pos)
+                if modsym is not None:
+                    self.declare(n.name, modsym, n.pos)
+            return
+        modsym = self.load_module(imp.module.name, imp.module.pos)
+        if modsym is None:
+            return
+        for n in imp.names:
+            sym = modsym.exports.get(n.name)
+            if sym is None:
+                self.error(n.pos, f"module {imp.module.name} does not export {n.name}")
+                continue
+            self.declare(n.name, sym, n.pos)
+            if imp.module.name == "Storage":
+                self.imported_storage.add(n.name)
+            if isinstance(sym, TypeSym) and isinstance(sym.type, T.Enum):
+                # Importing an enumeration type imports its constants too (PIM).
+                for v in sym.type.values:
+                    c = modsym.exports.get(v)
+                    if c is not None and v not in self.scope.symbols:
+                        self.scope.symbols[v] = c
+
+    def declare(self, name: str, sym: Symbol, pos: A.Pos) -> None:
+        if name in self.scope.symbols and self.scope.level >= 0:
+            old = self.scope.symbols[name]
+            if self.scope.level == 0 and self.scope.owner == "REPL":
+                pass  # the REPL lets a declaration replace an earlier one
+            elif old is not sym:
+                self.error(pos, f"{name} is already declared in this scope")
+                return
+        self.scope.symbols[name] = sym
+
+    # ------------------------------------------------------------ declarations
+
+    def declarations(self, decls: list[A.Decl]) -> None:
+        self.pending_pointers: list[tuple[T.Pointer, A.NamedType, Scope]] = []
+        for d in decls:
+            if not isinstance(d, A.ProcDecl):
+                self.declaration(d)
+        self.resolve_pointers()
+        procs = [d for d in decls if isinstance(d, A.ProcDecl)]
+        for d in decls:
+            if isinstance(d, A.ProcDecl):
+                self.proc_decl_heading(d)
+        for d in procs:
+            self.proc_body(d)
+
+    def declaration(self, d: A.Decl) -> None:
+        if isinstance(d, A.ConstDecl):
+            t = self.expr(d.value)
+            if d.value.const_value is None and t is not T.NILTYPE and t is not ERROR:
+                self.error(d.value.pos, "constant expression expected")
+            self.declare(d.name.name, ConstSym(d.name.name, d.name.pos, t, d.value.const_value), d.name.pos)
+        elif isinstance(d, A.TypeDecl):
+            if d.typ is None:
+                self.error(d.pos, "opaque types are allowed only in definition modules")
+                return
+            sym = TypeSym(d.name.name, d.name.pos, ERROR)
+            self.declare(d.name.name, sym, d.name.pos)
+            t = self.type_expr(d.typ, d.name.name)
+            sym.type = t
+            if not t.name:
+                t.name = d.name.name
+        elif isinstance(d, A.VarDecl):
+            t = self.type_expr(d.typ)
+            for n in d.names:
+                v = VarSym(n.name, n.pos, t, self.scope.level, self.scope.new_slot())
+                self.declare(n.name, v, n.pos)
+        elif isinstance(d, A.ProcDecl):
+            self.proc_decl_heading(d)
+            self.proc_body(d)
+        elif isinstance(d, A.ProcForward):
+            self.error(d.pos, "a procedure heading without body belongs in a definition module")
+
+    def resolve_pointers(self) -> None:
+        for ptr, named, scope in getattr(self, "pending_pointers", []):
+            sym = self.lookup_qual(named.name, scope)
+            if isinstance(sym, TypeSym):
+                ptr.target = sym.type
+                named.type = sym.type
+            else:
+                self.error(named.pos, f"undeclared type {'.'.join(named.name.parts)}")
+                ptr.target = ERROR
+        self.pending_pointers = []
+
+    def lookup_qual(self, q: A.QualIdent, scope: Scope | None = None) -> Symbol | None:
+        scope = scope or self.scope
+        sym = scope.lookup(q.parts[0])
+        for part in q.parts[1:]:
+            if isinstance(sym, ModuleSym):
+                sym = sym.exports.get(part)
+            else:
+                return None
+        return sym
+
+    def named_type(self, q: A.QualIdent) -> T.Type:
+        sym = self.lookup_qual(q)
+        if sym is None:
+            self.error(q.pos, f"undeclared type {'.'.join(q.parts)}")
+            return ERROR
+        if not isinstance(sym, TypeSym):
+            self.error(q.pos, f"{'.'.join(q.parts)} is not a type")
+            return ERROR
+        return sym.type
+
+    def const_int(self, e: A.Expr) -> int | None:
+        t = self.expr(e)
+        v = e.const_value
+        if t is ERROR:
+            return None
+        if v is None:
+            self.error(e.pos, "constant expression expected")
+            return None
+        if isinstance(v, str) and len(v) == 1:
+            return ord(v)
+        if isinstance(v, bool | int):
+            return int(v)
+        self.error(e.pos, "constant of an ordinal type expected")
+        return None
+
+    def type_expr(self, te: A.TypeExpr | A.FormalType, name: str = "") -> T.Type:
+        t = self._type_expr(te, name)
+        if isinstance(te, A.TypeExpr):
+            te.type = t
+        return t
+
+    def _type_expr(self, te: Any, name: str) -> T.Type:
+        if isinstance(te, A.NamedType):
+            return self.named_type(te.name)
+        if isinstance(te, A.EnumType):
+            t = T.Enum(name, [n.name for n in te.names])
+            for i, n in enumerate(te.names):
+                self.declare(n.name, ConstSym(n.name, n.pos, t, i), n.pos)
+            return t
+        if isinstance(te, A.SubrangeType):
+            base = self.named_type(te.base) if te.base is not None else None
+            lo_t = self.expr(te.lo)
+            self.expr(te.hi)
+            lo, hi = self.const_int(te.lo), self.const_int(te.hi)
+            if lo is None or hi is None:
+                return ERROR
+            if lo > hi:
+                self.error(te.pos, f"empty subrange [{lo}..{hi}]")
+            if base is None:
+                b = T.base_of(lo_t)
+                if b is T.CHAR or (isinstance(lo_t, T.StringType) and lo_t.length == 1):
+                    base = T.CHAR
+                elif isinstance(b, T.Enum):
+                    base = b
+                else:
+                    base = WHOLE
+            return T.Subrange(name, base, lo, hi)
+        if isinstance(te, A.ArrayType):
+            elem = self.type_expr(te.elem)
+            for ix in reversed(te.index_types):
+                it = self.type_expr(ix)
+                if it is ERROR:
+                    elem = ERROR
+                    continue
+                if not T.is_ordinal(it) or T.base_of(it) in (T.INTEGER, T.CARDINAL):
+                    self.error(ix.pos, "array index type must be a subrange, an enumeration, CHAR or BOOLEAN")
+                    elem = ERROR
+                    continue
+                lo, hi = T.ordinal_range(it)
+                elem = T.Array("", it, elem, lo, hi - lo + 1)
+            if elem is not ERROR:
+                elem.name = name
+            return elem
+        if isinstance(te, A.RecordType):
+            rec = T.Record(name)
+            self.record_fields(te.fields, rec)
+            return rec
+        if isinstance(te, A.SetType):
+            base = self.type_expr(te.base)
+            if base is ERROR:
+                return ERROR
+            if not T.is_ordinal(base):
+                self.error(te.base.pos, "set base type must be an ordinal type")
+                return ERROR
+            lo, hi = T.ordinal_range(base)
+            if lo < 0 or hi > 255 or (hi - lo) > 255:
+                self.error(te.base.pos, "set base type has too many elements")
+                return ERROR
+            return T.SetType(name, base, lo, hi)
+        if isinstance(te, A.PointerType):
+            ptr = T.Pointer(name, None)
+            if isinstance(te.target, A.NamedType):
+                sym = self.lookup_qual(te.target.name)
+                if isinstance(sym, TypeSym) and sym.type is not ERROR:
+                    ptr.target = sym.type
+                else:
+                    # A forward reference: resolved at the end of the declaration section.
+                    self.pending_pointers.append((ptr, te.target, self.scope))
+            else:
+                ptr.target = self.type_expr(te.target)
+            return ptr
+        if isinstance(te, A.ProcType):
+            params = [T.Param(is_var, self.formal_type(ft)) for is_var, ft in te.params]
+            result = self.named_type(te.result) if te.result else None
+            return T.ProcType(name, params, result)
+        if isinstance(te, A.FormalType):
+            return self.formal_type(te)
+        return ERROR
+
+    def record_fields(self, fields: list, rec: T.Record) -> None:
+        for fl in fields:
+            if isinstance(fl, A.FieldList):
+                t = self.type_expr(fl.typ)
+                for n in fl.names:
+                    if n.name in rec.fields:
+                        self.error(n.pos, f"field {n.name} is declared twice")
+                        continue
+                    rec.fields[n.name] = T.RecordField(n.name, t, len(rec.fields))
+            elif isinstance(fl, A.VariantPart):
+                tag_t = self.named_type(fl.tag_type)
+                if fl.tag is not None:
+                    rec.fields[fl.tag.name] = T.RecordField(fl.tag.name, tag_t, len(rec.fields))
+                for labels, flist in fl.variants:
+                    for lab in labels:
+                        self.expr(lab.lo)
+                        if lab.hi is not None:
+                            self.expr(lab.hi)
+                    self.record_fields(flist, rec)
+                if fl.else_fields:
+                    self.record_fields(fl.else_fields, rec)
+
+    def formal_type(self, ft: A.FormalType) -> T.Type:
+        t = self.named_type(ft.name)
+        if ft.open_array:
+            return T.OpenArray("", t)
+        return t
+
+    def proc_heading_type(self, h: A.ProcHeading) -> T.ProcType:
+        params: list[T.Param] = []
+        for fp in h.params:
+            t = self.formal_type(fp.typ)
+            for _ in fp.names:
+                params.append(T.Param(fp.is_var, t))
+        result = self.named_type(h.result) if h.result else None
+        if result is not None and T.is_aggregate(result):
+            pass  # gm2 allows structured results; so do we
+        return T.ProcType("", params, result)
+
+    def proc_decl_heading(self, d: A.ProcDecl) -> None:
+        if d.symbol is not None:
+            return
+        h = d.heading
+        ptype = self.proc_heading_type(h)
+        level = self.scope.level + 1
+        qual = h.name.name if self.proc is None else f"{self.proc.qualname}.{h.name.name}"
+        sym = ProcSym(h.name.name, h.name.pos, ptype, level, qual, d)
+        sym.param_names = [n.name for fp in h.params for n in fp.names]
+        d.symbol = sym
+        self.declare(h.name.name, sym, h.name.pos)
+        if d.end_name.name != h.name.name:
+            self.error(d.end_name.pos, f"procedure name at END is {d.end_name.name}, expected {h.name.name}")
+        assert self.info is not None
+        self.info.procs.append(sym)
+
+    def proc_body(self, d: A.ProcDecl) -> None:
+        sym: ProcSym = d.symbol
+        if sym.scope is not None:
+            return
+        scope = Scope(sym.qualname, sym.level, self.scope)
+        sym.scope = scope
+        saved = (self.scope, self.proc, self.loop_depth, self.withs)
+        self.scope, self.proc, self.loop_depth, self.withs = scope, sym, 0, []
+        i = 0
+        for fp in d.heading.params:
+            for n in fp.names:
+                p = sym.type.params[i]
+                v = VarSym(n.name, n.pos, p.type, sym.level, scope.new_slot(), True, p.is_var)
+                self.declare(n.name, v, n.pos)
+                i += 1
+        self.declarations(d.decls)
+        if d.body:
+            self.statements(d.body)
+        self.scope, self.proc, self.loop_depth, self.withs = saved
+
+    # ------------------------------------------------------------ compatibility
+
+    def same(self, a: T.Type, b: T.Type) -> bool:
+        if a is b or a is ERROR or b is ERROR:
+            return True
+        if isinstance(a, T.Basic) and isinstance(b, T.Basic) and a.kind == b.kind and a.kind in ("real", "int"):
+            return True  # REAL = LONGREAL, INTEGER = LONGINT (both 64-bit / 32-bit here)
+        if isinstance(a, T.OpenArray) and isinstance(b, T.OpenArray):
+            return self.same(a.elem, b.elem)
+        return False
+
+    def expr_compatible(self, a: T.Type, b: T.Type) -> T.Type | None:
+        """The common type of two operands, or None when they do not mix."""
+        ba, bb = T.base_of(a), T.base_of(b)
+        if ba is ERROR or bb is ERROR:
+            return ERROR
+        if self.same(ba, bb):
+            return ba
+        ka = ba.kind if isinstance(ba, T.Basic) else ""
+        kb = bb.kind if isinstance(bb, T.Basic) else ""
+        if ka == "zz" and kb in ("int", "card"):
+            return bb
+        if kb == "zz" and ka in ("int", "card"):
+            return ba
+        if ka == "zz" and kb == "zz":
+            return WHOLE if (a is WHOLE or b is WHOLE or ba is WHOLE or bb is WHOLE) else T.ZZ
+        if ka == "rr" and kb == "real":
+            return bb
+        if kb == "rr" and ka == "real":
+            return ba
+        if ka == "rr" and kb == "rr":
+            return T.RR
+        # The APRIL rule: an integer constant where a REAL is expected.
+        if ka == "zz" and kb in ("real", "rr") and ba is T.ZZ:
+            return bb
+        if kb == "zz" and ka in ("real", "rr") and bb is T.ZZ:
+            return ba
+        if is_char_like(a) and is_char_like(b):
+            return T.CHAR
+        if ba is T.NILTYPE and isinstance(bb, T.Pointer | T.ProcType):
+            return bb
+        if bb is T.NILTYPE and isinstance(ba, T.Pointer | T.ProcType):
+            return ba
+        return None
+
+    def assignable(self, target: T.Type, value: T.Type, expr: A.Expr | None = None) -> bool:
+        if target is ERROR or value is ERROR:
+            return True
+        bt, bv = T.base_of(target), T.base_of(value)
+        if self.same(target, value) or self.same(bt, bv):
+            return True
+        kt = bt.kind if isinstance(bt, T.Basic) else ""
+        kv = bv.kind if isinstance(bv, T.Basic) else ""
+        if kt in ("int", "card", "zz") and kv in ("int", "card", "zz"):
+            return True  # INTEGER and CARDINAL are assignment compatible (PIM)
+        if kt == "real" and kv == "rr":
+            return True
+        if kt == "real" and bv is T.ZZ and expr is not None and expr.const_value is not None:
+            return True  # the APRIL rule
+        if bt is T.CHAR and isinstance(value, T.StringType) and value.length <= 1:
+            return True
+        if isinstance(value, T.StringType):
+            n = T.char_array_length(bt)
+            if n is not None:
+                return value.length <= n
+        if bv is T.NILTYPE and isinstance(bt, T.Pointer | T.ProcType):
+            return True
+        if isinstance(bt, T.ProcType) and isinstance(bv, T.ProcType):
+            return self.proc_types_match(bt, bv)
+        if isinstance(bt, T.Opaque) and bt.members:
+            return any(self.same(m, value) for m in getattr(bt, "member_types", []))
+        return False
+
+    def proc_types_match(self, a: T.ProcType, b: T.ProcType) -> bool:
+        if len(a.params) != len(b.params):
+            return False
+        if (a.result is None) != (b.result is None):
+            return False
+        if a.result is not None and b.result is not None and not self.same(a.result, b.result):
+            return False
+        return all(p.is_var == q.is_var and self.same(p.type, q.type) for p, q in zip(a.params, b.params))
+
+    def coerce(self, e: A.Expr, target: T.Type) -> None:
+        """Convert a constant to the representation of the type it is used as."""
+        v = e.const_value
+        if v is None:
+            return
+        bt = T.base_of(target)
+        if T.is_real(bt) and isinstance(v, int) and not isinstance(v, bool):
+            e.const_value = float(v)
+            e.type = T.REAL
+        elif bt is T.CHAR and isinstance(v, str):
+            e.const_value = ord(v) if v else 0
+            e.type = T.CHAR
+        if isinstance(target, T.Subrange) and isinstance(e.const_value, int):
+            if not target.lo <= e.const_value <= target.hi:
+                self.error(e.pos, f"constant {e.const_value} is out of the range of {target}")
+        elif kind_of(bt) == "card" and isinstance(e.const_value, int) and not isinstance(e.const_value, bool):
+            if e.const_value < 0:
+                self.error(e.pos, f"constant {e.const_value} is out of the range of CARDINAL")
+
+    def check_assign(self, target: T.Type, e: A.Expr, what: str) -> None:
+        vt = e.type
+        if not self.assignable(target, vt, e):
+            self.error(e.pos, f"type mismatch: {what} {type_name(target)}, found {type_name(vt)}")
+            return
+        self.coerce(e, target)
+
+    # ------------------------------------------------------------ expressions
+
+    def expr(self, e: A.Expr) -> T.Type:
+        t = self._expr(e)
+        e.type = t
+        return t
+
+    def _expr(self, e: A.Expr) -> T.Type:
+        if isinstance(e, A.IntLit):
+            e.const_value = e.value
+            return T.ZZ
+        if isinstance(e, A.RealLit):
+            e.const_value = e.value
+            return T.RR
+        if isinstance(e, A.CharLit):
+            e.const_value = ord(e.value) if isinstance(e.value, str) else int(e.value)
+            return T.CHAR
+        if isinstance(e, A.StringLit):
+            e.const_value = e.value
+            return T.StringType("", len(e.value))
+        if isinstance(e, A.Name | A.Field | A.Index | A.Deref):
+            return self.designator(e)
+        if isinstance(e, A.Call):
+            return self.call(e, e.func, e.args, want_value=True)
+        if isinstance(e, A.Unary):
+            return self.unary(e)
+        if isinstance(e, A.Binary):
+            return self.binary(e)
+        if isinstance(e, A.SetLit):
+            return self.set_lit(e)
+        self.error(e.pos, "expression expected")
+        return ERROR
+
+    def value_expr(self, e: A.Expr) -> T.Type:
+        """An expression used as a value: a type or a module is not one."""
+        t = self.expr(e)
+        sym = getattr(e, "symbol", None)
+        if isinstance(sym, TypeSym | ModuleSym) or (isinstance(sym, StdProcSym) and t is ERROR):
+            self.error(e.pos, f"{describe_sym(sym)} is not a value")
+            return ERROR
+        return t
+
+    def designator(self, e: A.Expr) -> T.Type:
+        if isinstance(e, A.Name):
+            for rec, slot in reversed(self.withs):
+                f = rec.fields.get(e.name)
+                if f is not None:
+                    e.symbol = WithField(slot, f)
+                    return f.type
+            sym = self.scope.lookup(e.name)
+            if sym is None:
+                self.error(e.pos, f"undeclared identifier {e.name}")
+                e.symbol = None
+                return ERROR
+            return self.symbol_use(e, sym)
+        if isinstance(e, A.Field):
+            if isinstance(e.base, A.Name) and isinstance(self.scope.lookup(e.base.name), ModuleSym) and not any(
+                e.base.name in r.fields for r, _ in self.withs
+            ):
+                modsym = self.scope.lookup(e.base.name)
+                e.base.symbol = modsym
+                sym = modsym.exports.get(e.name)
+                if sym is None:
+                    self.error(e.pos, f"module {e.base.name} does not export {e.name}")
+                    return ERROR
+                return self.symbol_use(e, sym)
+            bt = self.expr(e.base)
+            if bt is ERROR:
+                return ERROR
+            rec = T.base_of(bt)
+            if isinstance(rec, T.Pointer) and isinstance(rec.target, T.Record):
+                self.error(e.pos, f"{e.name}: a pointer must be dereferenced with ^ before selecting a field")
+                return ERROR
+            if not isinstance(rec, T.Record):
+                self.error(e.pos, f"field selection .{e.name} on a value of type {type_name(bt)}, not a record")
+                return ERROR
+            f = rec.fields.get(e.name)
+            if f is None:
+                self.error(e.pos, f"record has no field {e.name}")
+                return ERROR
+            e.symbol = f
+            return f.type
+        if isinstance(e, A.Index):
+            t = self.expr(e.base)
+            for ix in e.indices:
+                it = self.value_expr(ix)
+                if t is ERROR:
+                    continue
+                bt = T.base_of(t)
+                if isinstance(bt, T.Array):
+                    if it is not ERROR and not self.assignable(bt.index, it, ix):
+                        self.error(ix.pos, f"type mismatch: index of type {type_name(bt.index)} expected, "
+                                   f"found {type_name(it)}")
+                    elif isinstance(ix.const_value, int):
+                        self.coerce(ix, bt.index)
+                        if isinstance(ix.const_value, int) and not bt.lo <= ix.const_value < bt.lo + bt.length:
+                            self.error(ix.pos, f"index {ix.const_value} is out of range "
+                                       f"[{bt.lo}..{bt.lo + bt.length - 1}]")
+                    elif isinstance(ix.const_value, str):
+                        self.coerce(ix, T.CHAR)
+                    t = bt.elem
+                elif isinstance(bt, T.OpenArray):
+                    if it is not ERROR and not T.is_integer(it):
+                        self.error(ix.pos, f"type mismatch: index of type CARDINAL expected, found {type_name(it)}")
+                    t = bt.elem
+                else:
+                    self.error(e.pos, f"indexing a value of type {type_name(t)}, not an array")
+                    t = ERROR
+            return t
+        if isinstance(e, A.Deref):
+            t = self.expr(e.base)
+            if t is ERROR:
+                return ERROR
+            bt = T.base_of(t)
+            if not isinstance(bt, T.Pointer):
+                self.error(e.pos, f"^ applied to a value of type {type_name(t)}, not a pointer")
+                return ERROR
+            return bt.target or ERROR
+        return ERROR
+
+    def symbol_use(self, e: A.Name | A.Field, sym: Symbol) -> T.Type:
+        e.symbol = sym
+        if isinstance(sym, ConstSym):
+            e.const_value = sym.value
+            return sym.type
+        if isinstance(sym, VarSym):
+            if self.proc is not None and 0 < sym.level < self.scope.level:
+                sym.addressed = True  # a nested procedure uses it: keep it in the frame array
+            return sym.type
+        if isinstance(sym, ProcSym):
+            return sym.type
+        if isinstance(sym, TypeSym):
+            return sym.type
+        return ERROR
+
+    def unary(self, e: A.Unary) -> T.Type:
+        t = self.value_expr(e.operand)
+        v = e.operand.const_value
+        if t is ERROR:
+            return ERROR
+        if e.op == "NOT":
+            if T.base_of(t) is not T.BOOLEAN:
+                self.error(e.pos, f"NOT needs a BOOLEAN operand, found {type_name(t)}")
+                return ERROR
+            if v is not None:
+                e.const_value = not v
+            return T.BOOLEAN
+        bt = T.base_of(t)
+        if not (T.is_integer(bt) or T.is_real(bt)):
+            self.error(e.pos, f"unary {e.op} needs a number, found {type_name(t)}")
+            return ERROR
+        if e.op == "-" and kind_of(bt) == "card":
+            self.error(e.pos, "unary minus applied to a CARDINAL")
+            return ERROR
+        if v is not None:
+            e.const_value = -v if e.op == "-" else v
+        return bt
+
+    def binary(self, e: A.Binary) -> T.Type:
+        lt = self.value_expr(e.left)
+        rt = self.value_expr(e.right)
+        if lt is ERROR or rt is ERROR:
+            return ERROR
+        op = e.op
+        if op in ("AND", "OR"):
+            for side, t in ((e.left, lt), (e.right, rt)):
+                if T.base_of(t) is not T.BOOLEAN:
+                    self.error(side.pos, f"{op} needs BOOLEAN operands, found {type_name(t)}")
+                    return ERROR
+            lv, rv = e.left.const_value, e.right.const_value
+            if lv is not None and rv is not None:
+                e.const_value = (lv and rv) if op == "AND" else (lv or rv)
+            return T.BOOLEAN
+        if op == "IN":
+            st = T.base_of(rt)
+            if not isinstance(st, T.SetType):
+                self.error(e.right.pos, f"IN needs a set on the right, found {type_name(rt)}")
+                return ERROR
+            if st.base is not None and not self.assignable(st.base, lt, e.left):
+                self.error(e.left.pos, f"type mismatch: element of {type_name(st.base)} expected, found "
+                           f"{type_name(lt)}")
+                return ERROR
+            if st.base is None and not T.is_integer(lt):
+                self.error(e.left.pos, f"type mismatch: element of BITSET expected, found {type_name(lt)}")
+                return ERROR
+            self.coerce(e.left, st.base or T.CARDINAL)
+            lv, rv = e.left.const_value, e.right.const_value
+            if lv is not None and rv is not None:
+                e.const_value = bool((rv >> (lv - st.lo)) & 1) if lv >= st.lo else False
+            return T.BOOLEAN
+        common = self.expr_compatible(lt, rt)
+        if common is None:
+            self.error(e.pos, f"type mismatch: operands of {op} have types {type_name(lt)} and {type_name(rt)}")
+            return ERROR
+        if common is ERROR:
+            return ERROR
+        self.coerce(e.left, common)
+        self.coerce(e.right, common)
+        e.operand_type = common  # the type both operands are computed in
+        result = self.binary_result(e, op, common)
+        if result is ERROR:
+            return ERROR
+        lv, rv = e.left.const_value, e.right.const_value
+        if lv is not None and rv is not None:
+            self.fold(e, op, lv, rv, common)
+        return result
+
+    def binary_result(self, e: A.Binary, op: str, t: T.Type) -> T.Type:
+        k = kind_of(t)
+        numeric = k in ("int", "card", "zz", "real", "rr")
+        if op in ("=", "#"):
+            if isinstance(t, T.Array | T.Record | T.OpenArray | T.StringType):
+                self.error(e.pos, f"{op} cannot compare values of type {type_name(t)}")
+                return ERROR
+            return T.BOOLEAN
+        if op in ("<", "<=", ">", ">="):
+            if numeric or T.is_ordinal(t) or (isinstance(t, T.SetType) and op in ("<=", ">=")):
+                return T.BOOLEAN
+            self.error(e.pos, f"{op} cannot compare values of type {type_name(t)}")
+            return ERROR
+        if isinstance(t, T.SetType):
+            if op in ("+", "-", "*", "/"):
+                return t
+            self.error(e.pos, f"{op} is not a set operator")
+            return ERROR
+        if op == "/":
+            if k in ("real", "rr"):
+                return t
+            self.error(e.pos, f"/ needs REAL operands, found {type_name(t)} (use DIV for whole numbers)")
+            return ERROR
+        if op in ("DIV", "MOD"):
+            if k in ("int", "card", "zz"):
+                return t
+            self.error(e.pos, f"{op} needs whole-number operands, found {type_name(t)}")
+            return ERROR
+        if op in ("+", "-", "*"):
+            if numeric:
+                return t
+            self.error(e.pos, f"{op} needs numbers, found {type_name(t)}")
+            return ERROR
+        self.error(e.pos, f"unknown operator {op}")
+        return ERROR
+
+    def fold(self, e: A.Binary, op: str, a: Any, b: Any, t: T.Type) -> None:
+        if isinstance(a, str):
+            a = ord(a) if a else 0
+        if isinstance(b, str):
+            b = ord(b) if b else 0
+        try:
+            if isinstance(t, T.SetType):
+                mask = (1 << (t.hi - t.lo + 1)) - 1
+                v = {"+": a | b, "-": a & ~b & mask, "*": a & b, "/": a ^ b}.get(op)
+                if v is None:
+                    v = {"=": a == b, "#": a != b, "<=": a & ~b == 0, ">=": b & ~a == 0}[op]
+                e.const_value = v
+                return
+            if op == "DIV" or op == "MOD":
+                if b == 0:
+                    self.error(e.right.pos, "division by zero")
+                    return
+                e.const_value = m2_div(a, b) if op == "DIV" else m2_mod(a, b)
+                return
+            if op == "/":
+                if b == 0:
+                    self.error(e.right.pos, "division by zero")
+                    return
+                e.const_value = a / b
+                return
+            e.const_value = {
+                "+": lambda: a + b,
+                "-": lambda: a - b,
+                "*": lambda: a * b,
+                "=": lambda: a == b,
+                "#": lambda: a != b,
+                "<": lambda: a < b,
+                "<=": lambda: a <= b,
+                ">": lambda: a > b,
+                ">=": lambda: a >= b,
+            }[op]()
+        except (TypeError, KeyError, OverflowError):
+            e.const_value = None
+
+    def set_lit(self, e: A.SetLit) -> T.Type:
+        if e.type_name is not None:
+            st = self.named_type(e.type_name)
+            if st is ERROR:
+                return ERROR
+            if not isinstance(st, T.SetType):
+                self.error(e.pos, f"{'.'.join(e.type_name.parts)} is not a set type")
+                return ERROR
+        else:
+            st = T.BITSET
+        mask = 0
+        const = True
+        for el in e.elements:
+            for part in (el.lo, el.hi):
+                if part is None:
+                    continue
+                pt = self.value_expr(part)
+                if pt is ERROR:
+                    const = False
+                    continue
+                ok = self.assignable(st.base, pt, part) if st.base is not None else T.is_integer(pt)
+                if not ok:
+                    self.error(part.pos, f"type mismatch: set element of {type_name(st.base or T.CARDINAL)} "
+                               f"expected, found {type_name(pt)}")
+                    const = False
+                    continue
+                self.coerce(part, st.base or T.CARDINAL)
+                v = part.const_value
+                if v is None:
+                    const = False
+                elif not st.lo <= v <= st.hi:
+                    self.error(part.pos, f"set element {v} is out of range [{st.lo}..{st.hi}]")
+                    const = False
+            if const:
+                lo = el.lo.const_value
+                hi = el.hi.const_value if el.hi is not None else lo
+                for x in range(lo, hi + 1):
+                    mask |= 1 << (x - st.lo)
+        if const:
+            e.const_value = mask
+        return st
+
+    # ------------------------------------------------------------ calls
+
+    def call(self, node: A.Node, func: A.Expr, args: list[A.Expr] | None, want_value: bool) -> T.Type:
+        """A call in an expression (want_value) or as a statement. Sets node.call_kind."""
+        args = args or []
+        ft = self.expr(func)
+        sym = getattr(func, "symbol", None)
+        if isinstance(sym, StdProcSym):
+            node.call_kind = "std"
+            node.std_name = sym.name
+            return self.std_call(node, sym.name, args, want_value)
+        if isinstance(sym, TypeSym):
+            node.call_kind = "transfer"
+            if len(args) != 1:
+                self.error(node.pos, f"type transfer {sym.name}(...) takes one argument")
+                return ERROR
+            at = self.value_expr(args[0])
+            if at is not ERROR and not (T.is_ordinal(at) or T.is_real(at)) or not (
+                T.is_ordinal(sym.type) or T.is_real(sym.type)
+            ):
+                if at is not ERROR:
+                    self.error(node.pos, f"cannot convert {type_name(at)} to {type_name(sym.type)}")
+                return ERROR
+            v = args[0].const_value
+            if v is not None and T.is_ordinal(sym.type) and isinstance(v, int):
+                node.const_value = v
+            return sym.type
+        if ft is ERROR:
+            for a in args:
+                self.expr(a)
+            return ERROR
+        bt = T.base_of(ft)
+        if not isinstance(bt, T.ProcType):
+            self.error(func.pos, f"{describe_expr(func)} is not a procedure")
+            for a in args:
+                self.expr(a)
+            return ERROR
+        if isinstance(sym, ProcSym):
+            node.call_kind = "native" if sym.native_module else "proc"
+        else:
+            node.call_kind = "value"
+        name = describe_expr(func)
+        if len(args) != len(bt.params):
+            self.error(node.pos, f"{name} takes {len(bt.params)} argument{'s' if len(bt.params) != 1 else ''}, "
+                       f"found {len(args)}")
+            for a in args:
+                self.expr(a)
+            return bt.result or ERROR
+        infos: list[ArgInfo] = []
+        for i, (a, p) in enumerate(zip(args, bt.params)):
+            self.argument(a, p, name, i + 1)
+            infos.append(ArgInfo(type_name(a.type), a.const_value, a.const_value is not None))
+        if isinstance(sym, ProcSym) and sym.native_module:
+            check = self.natives[sym.native_module].checks.get(sym.name)
+            if check is not None:
+                for idx, msg in check(infos):
+                    pos = args[idx].pos if 0 <= idx < len(args) else node.pos
+                    self.error(pos, msg)
+        if want_value and bt.result is None:
+            self.error(node.pos, f"{name} is a proper procedure and returns no value")
+            return ERROR
+        if not want_value and bt.result is not None:
+            self.error(node.pos, f"the result of function {name} is not used")
+        return bt.result or ERROR
+
+    def argument(self, a: A.Expr, p: T.Param, proc: str, n: int) -> None:
+        at = self.value_expr(a)
+        if at is ERROR or p.type is ERROR:
+            return
+        what = f"argument {n} of {proc}"
+        if p.is_var:
+            if not self.is_variable(a):
+                self.error(a.pos, f"{what} must be a variable (VAR parameter)")
+                return
+            self.mark_written(a, addressed=True)
+            if isinstance(p.type, T.OpenArray):
+                if not self.open_array_ok(p.type, at):
+                    self.error(a.pos, f"type mismatch: {what} expects {type_name(p.type)}, found {type_name(at)}")
+            elif isinstance(p.type, T.Opaque) and p.type.members:
+                if not self.assignable(p.type, at, a):
+                    self.error(a.pos, f"type mismatch: {what} expects {type_name(p.type)}, found {type_name(at)}")
+            elif not self.same(p.type, at) and not (
+                # CARDINAL/INTEGER VAR parameters are interchangeable in gm2 only for identical types,
+                # but subranges of the same host are not: keep Modula-2's identity rule.
+                False
+            ):
+                self.error(a.pos, f"type mismatch: {what} (VAR) expects {type_name(p.type)}, found {type_name(at)}")
+            return
+        if isinstance(p.type, T.OpenArray):
+            if not self.open_array_ok(p.type, at):
+                self.error(a.pos, f"type mismatch: {what} expects {type_name(p.type)}, found {type_name(at)}")
+            return
+        if isinstance(at, T.ProcType) and isinstance(getattr(a, "symbol", None), ProcSym):
+            psym = a.symbol
+            if psym.level > 1:
+                self.error(a.pos, f"local procedure {psym.name} cannot be used as a value")
+                return
+        if not self.assignable(p.type, at, a):
+            self.error(a.pos, f"type mismatch: {what} expects {type_name(p.type)}, found {type_name(at)}")
+            return
+        self.coerce(a, p.type)
+
+    def open_array_ok(self, formal: T.OpenArray, actual: T.Type) -> bool:
+        ba = T.base_of(actual)
+        if isinstance(actual, T.StringType):
+            return T.base_of(formal.elem) is T.CHAR
+        if T.base_of(formal.elem) is T.CHAR and ba is T.CHAR:
+            return True
+        if isinstance(ba, T.Array | T.OpenArray):
+            return self.same(formal.elem, ba.elem) or self.same(T.base_of(formal.elem), T.base_of(ba.elem))
+        return False
+
+    def is_variable(self, e: A.Expr) -> bool:
+        if isinstance(e, A.Name | A.Field):
+            sym = e.symbol
+            if isinstance(sym, VarSym):
+                return sym.native_module is None
+            if isinstance(sym, WithField):
+                return True
+            if isinstance(sym, T.RecordField):
+                return self.is_variable(e.base)  # type: ignore[union-attr]
+            return False
+        if isinstance(e, A.Index):
+            return self.is_variable(e.base)
+        if isinstance(e, A.Deref):
+            return True
+        return False
+
+    def mark_written(self, e: A.Expr, addressed: bool = False) -> None:
+        while isinstance(e, A.Index | A.Field) and not isinstance(getattr(e, "symbol", None), VarSym):
+            e = e.base
+        sym = getattr(e, "symbol", None)
+        if isinstance(sym, VarSym):
+            sym.written = True
+            if addressed and not T.is_aggregate(sym.type):
+                sym.addressed = True
+
+    def std_call(self, node: A.Node, name: str, args: list[A.Expr], want_value: bool) -> T.Type:
+        functions = {"ABS", "CAP", "CHR", "FLOAT", "HIGH", "MAX", "MIN", "ODD", "ORD", "TRUNC", "VAL",
+                     "SIZE", "TSIZE"}
+        if want_value and name not in functions:
+            self.error(node.pos, f"{name} is a proper procedure and returns no value")
+        if not want_value and name in functions:
+            self.error(node.pos, f"the result of function {name} is not used")
+        counts = {"VAL": (2, 2), "INC": (1, 2), "DEC": (1, 2), "INCL": (2, 2), "EXCL": (2, 2), "HALT": (0, 1),
+                  "NEW": (1, 1), "DISPOSE": (1, 1)}
+        lo, hi = counts.get(name, (1, 1))
+        if not lo <= len(args) <= hi:
+            want = str(lo) if lo == hi else f"{lo} or {hi}"
+            self.error(node.pos, f"{name} takes {want} argument{'s' if hi != 1 else ''}, found {len(args)}")
+            return ERROR
+        if name in ("MAX", "MIN", "SIZE", "TSIZE") or (name == "VAL"):
+            t = self.type_arg(args[0])
+            if t is ERROR:
+                if name == "VAL":
+                    self.value_expr(args[1])
+                return ERROR
+            if name in ("SIZE", "TSIZE"):
+                node.const_value = type_size(t)
+                return WHOLE
+            if name == "VAL":
+                at = self.value_expr(args[1])
+                if at is ERROR:
+                    return ERROR
+                if not (T.is_ordinal(at) or T.is_real(at)) or not (T.is_ordinal(t) or T.is_real(t)):
+                    self.error(args[1].pos, f"VAL cannot convert {type_name(at)} to {type_name(t)}")
+                    return ERROR
+                v = args[1].const_value
+                if isinstance(v, str):
+                    self.coerce(args[1], T.CHAR)
+                    v = args[1].const_value
+                if v is not None and T.is_ordinal(t) and isinstance(v, int):
+                    lo_, hi_ = T.ordinal_range(t)
+                    if not lo_ <= v <= hi_:
+                        self.error(args[1].pos, f"VAL: {v} is out of the range of {type_name(t)}")
+                    node.const_value = bool(v) if T.base_of(t) is T.BOOLEAN else v
+                return t
+            if T.is_real(t):
+                import sys
+
+                node.const_value = sys.float_info.max if name == "MAX" else -sys.float_info.max
+                return t
+            if not T.is_ordinal(t):
+                self.error(args[0].pos, f"{name} needs an ordinal or REAL type, found {type_name(t)}")
+                return ERROR
+            lo_, hi_ = T.ordinal_range(t)
+            v = hi_ if name == "MAX" else lo_
+            node.const_value = bool(v) if T.base_of(t) is T.BOOLEAN else v
+            return t
+        if name == "HALT":
+            for a in args:
+                self.value_expr(a)
+            return ERROR
+        if name in ("NEW", "DISPOSE"):
+            t = self.value_expr(args[0])
+            need = "ALLOCATE" if name == "NEW" else "DEALLOCATE"
+            if self.scope.lookup(need) is None:
+                self.error(node.pos, f"{name} needs {need} imported from Storage (FROM Storage IMPORT {need})")
+            if t is ERROR:
+                return ERROR
+            if not isinstance(T.base_of(t), T.Pointer):
+                self.error(args[0].pos, f"{name} needs a pointer variable, found {type_name(t)}")
+                return ERROR
+            if not self.is_variable(args[0]):
+                self.error(args[0].pos, f"{name} needs a variable")
+                return ERROR
+            self.mark_written(args[0])
+            return ERROR
+        if name in ("INC", "DEC"):
+            t = self.value_expr(args[0])
+            if t is not ERROR:
+                if not T.is_ordinal(t):
+                    self.error(args[0].pos, f"{name} needs a variable of an ordinal type, found {type_name(t)}")
+                elif not self.is_variable(args[0]):
+                    self.error(args[0].pos, f"{name} needs a variable")
+                self.mark_written(args[0])
+            if len(args) == 2:
+                st = self.value_expr(args[1])
+                if st is not ERROR and not T.is_integer(st):
+                    self.error(args[1].pos, f"type mismatch: {name} step must be a whole number, found "
+                               f"{type_name(st)}")
+            return ERROR
+        if name in ("INCL", "EXCL"):
+            t = self.value_expr(args[0])
+            et = self.value_expr(args[1])
+            if t is ERROR or et is ERROR:
+                return ERROR
+            st = T.base_of(t)
+            if not isinstance(st, T.SetType):
+                self.error(args[0].pos, f"{name} needs a set variable, found {type_name(t)}")
+                return ERROR
+            if not self.is_variable(args[0]):
+                self.error(args[0].pos, f"{name} needs a variable")
+            self.mark_written(args[0])
+            if (st.base is not None and not self.assignable(st.base, et, args[1])) or (
+                st.base is None and not T.is_integer(et)
+            ):
+                self.error(args[1].pos, f"type mismatch: element of {type_name(st.base or T.CARDINAL)} expected, "
+                           f"found {type_name(et)}")
+                return ERROR
+            self.coerce(args[1], st.base or T.CARDINAL)
+            return ERROR
+        # one-argument functions
+        a = args[0]
+        t = self.value_expr(a)
+        if t is ERROR:
+            return ERROR
+        v = a.const_value
+        bt = T.base_of(t)
+        if name == "ABS":
+            if not (T.is_integer(t) or T.is_real(t)):
+                return self.std_arg_error(a, name, "a number", t)
+            if v is not None:
+                node.const_value = abs(v)
+            return bt
+        if name == "ODD":
+            if not T.is_integer(t):
+                return self.std_arg_error(a, name, "a whole number", t)
+            if v is not None:
+                node.const_value = bool(v % 2)
+            return T.BOOLEAN
+        if name == "CAP":
+            if not is_char_like(t):
+                return self.std_arg_error(a, name, "a CHAR", t)
+            self.coerce(a, T.CHAR)
+            v = a.const_value
+            if v is not None:
+                node.const_value = ord(chr(v).upper()) if 97 <= v <= 122 else v
+            return T.CHAR
+        if name == "CHR":
+            if not T.is_integer(t):
+                return self.std_arg_error(a, name, "a whole number", t)
+            if v is not None:
+                if not 0 <= v <= 255:
+                    self.error(a.pos, f"CHR({v}) is out of the range of CHAR")
+                node.const_value = v
+            return T.CHAR
+        if name == "FLOAT":
+            if not T.is_integer(t):
+                return self.std_arg_error(a, name, "a whole number", t)
+            if v is not None:
+                node.const_value = float(v)
+            return T.REAL
+        if name == "ORD":
+            if not (T.is_ordinal(t) or is_char_like(t)):
+                return self.std_arg_error(a, name, "a value of an ordinal type", t)
+            self.coerce(a, T.CHAR) if isinstance(t, T.StringType) else None
+            v = a.const_value
+            if v is not None:
+                node.const_value = int(v)
+            return WHOLE
+        if name == "TRUNC":
+            if not T.is_real(t):
+                return self.std_arg_error(a, name, "a REAL", t)
+            if v is not None:
+                node.const_value = int(v)
+            return WHOLE
+        if name == "HIGH":
+            if isinstance(bt, T.Array):
+                node.const_value = bt.lo + bt.length - 1
+                return WHOLE
+            if isinstance(bt, T.OpenArray):
+                return WHOLE
+            return self.std_arg_error(a, name, "an array", t)
+        return ERROR
+
+    def std_arg_error(self, a: A.Expr, name: str, what: str, t: T.Type) -> T.Type:
+        self.error(a.pos, f"type mismatch: {name} needs {what}, found {type_name(t)}")
+        return ERROR
+
+    def type_arg(self, e: A.Expr) -> T.Type:
+        if isinstance(e, A.Name | A.Field):
+            self.expr(e)
+            sym = getattr(e, "symbol", None)
+            if isinstance(sym, TypeSym):
+                return sym.type
+            if sym is not None:
+                self.error(e.pos, f"{describe_expr(e)} is not a type")
+            return ERROR
+        self.error(e.pos, "a type name expected")
+        return ERROR
+
+    # ------------------------------------------------------------ statements
+
+    def statements(self, stmts: list[A.Stmt]) -> None:
+        for s in stmts:
+            self.statement(s)
+
+    def statement(self, s: A.Stmt) -> None:
+        if isinstance(s, A.Assign):
+            self.assign(s)
+        elif isinstance(s, A.ProcCall):
+            t = self.expr(s.proc)
+            sym = getattr(s.proc, "symbol", None)
+            if t is ERROR and not isinstance(sym, StdProcSym):
+                for a in s.args or []:
+                    self.expr(a)
+                return
+            self.call(s, s.proc, s.args, want_value=False)
+        elif isinstance(s, A.If):
+            for cond, body in s.branches:
+                self.condition(cond)
+                self.statements(body)
+            if s.else_body is not None:
+                self.statements(s.else_body)
+        elif isinstance(s, A.Case):
+            self.case(s)
+        elif isinstance(s, A.While):
+            self.condition(s.cond)
+            self.statements(s.body)
+        elif isinstance(s, A.Repeat):
+            self.statements(s.body)
+            self.condition(s.cond)
+        elif isinstance(s, A.For):
+            self.for_(s)
+        elif isinstance(s, A.Loop):
+            self.loop_depth += 1
+            self.statements(s.body)
+            self.loop_depth -= 1
+        elif isinstance(s, A.Exit):
+            if self.loop_depth == 0:
+                self.error(s.pos, "EXIT outside a LOOP")
+        elif isinstance(s, A.With):
+            self.with_(s)
+        elif isinstance(s, A.Return):
+            self.return_(s)
+
+    def condition(self, e: A.Expr) -> None:
+        t = self.value_expr(e)
+        if t is not ERROR and T.base_of(t) is not T.BOOLEAN:
+            self.error(e.pos, f"type mismatch: condition must be BOOLEAN, found {type_name(t)}")
+
+    def assign(self, s: A.Assign) -> None:
+        tt = self.expr(s.target)
+        vt = self.value_expr(s.value)
+        sym = getattr(s.target, "symbol", None)
+        if isinstance(sym, ConstSym):
+            self.error(s.target.pos, f"cannot assign to constant {sym.name}")
+            return
+        if isinstance(sym, VarSym) and sym.native_module:
+            self.error(s.target.pos, f"{sym.name} is a read-only variable of module {sym.native_module}")
+            return
+        if isinstance(sym, ProcSym | TypeSym | ModuleSym | StdProcSym):
+            self.error(s.target.pos, f"cannot assign to {describe_sym(sym)}")
+            return
+        if tt is ERROR or vt is ERROR:
+            return
+        if not self.is_variable(s.target):
+            self.error(s.target.pos, "the left side of := must be a variable")
+            return
+        self.mark_written(s.target)
+        if isinstance(vt, T.ProcType) and isinstance(getattr(s.value, "symbol", None), ProcSym):
+            if s.value.symbol.level > 1:
+                self.error(s.value.pos, f"local procedure {s.value.symbol.name} cannot be assigned")
+                return
+            if s.value.symbol.native_module:
+                self.error(s.value.pos, "a library procedure cannot be assigned to a variable")
+                return
+        if isinstance(tt, T.OpenArray):
+            self.error(s.target.pos, "cannot assign to a whole open array")
+            return
+        self.check_assign(tt, s.value, "expected")
+
+    def case(self, s: A.Case) -> None:
+        t = self.value_expr(s.expr)
+        if t is not ERROR and not (T.is_ordinal(t) or is_char_like(t)):
+            self.error(s.expr.pos, f"CASE needs an ordinal expression, found {type_name(t)}")
+            t = ERROR
+        seen: list[tuple[int, int, A.Pos]] = []
+        for arm in s.arms:
+            for lab in arm.labels:
+                lo = self.case_label(lab.lo, t)
+                hi = self.case_label(lab.hi, t) if lab.hi is not None else lo
+                if lo is None or hi is None:
+                    continue
+                for a, b, _ in seen:
+                    if lo <= b and a <= hi:
+                        self.error(lab.pos, "CASE label occurs twice")
+                        break
+                seen.append((lo, hi, lab.pos))
+            self.statements(arm.body)
+        if s.else_body is not None:
+            self.statements(s.else_body)
+
+    def case_label(self, e: A.Expr, t: T.Type) -> int | None:
+        lt = self.expr(e)
+        if lt is ERROR or t is ERROR:
+            return None
+        if e.const_value is None:
+            self.error(e.pos, "CASE label must be a constant")
+            return None
+        if not self.assignable(t, lt, e) and self.expr_compatible(t, lt) is None:
+            self.error(e.pos, f"type mismatch: CASE label of type {type_name(t)} expected, found {type_name(lt)}")
+            return None
+        self.coerce(e, T.CHAR if is_char_like(t) else t)
+        v = e.const_value
+        return int(v) if isinstance(v, int | bool) else None
+
+    def for_(self, s: A.For) -> None:
+        vt = self.expr(s.var)
+        sym = s.var.symbol
+        if vt is not ERROR:
+            if not isinstance(sym, VarSym) or sym.native_module:
+                self.error(s.var.pos, f"FOR control variable {s.var.name} must be a variable")
+                vt = ERROR
+            elif sym.level != self.scope.level:
+                self.error(s.var.pos, f"FOR control variable {s.var.name} must be a local variable")
+                vt = ERROR
+            elif not T.is_ordinal(vt):
+                self.error(s.var.pos, f"FOR control variable must be of an ordinal type, found {type_name(vt)}")
+                vt = ERROR
+            else:
+                sym.written = True
+        for part in (s.start, s.stop):
+            pt = self.value_expr(part)
+            if vt is not ERROR and pt is not ERROR:
+                if not self.assignable(vt, pt, part) and self.expr_compatible(vt, pt) is None:
+                    self.error(part.pos, f"type mismatch: FOR bound of type {type_name(vt)} expected, "
+                               f"found {type_name(pt)}")
+                else:
+                    self.coerce(part, T.CHAR if is_char_like(vt) else vt)
+        if s.step is not None:
+            st = self.value_expr(s.step)
+            if st is not ERROR:
+                if s.step.const_value is None:
+                    self.error(s.step.pos, "FOR step (BY) must be a constant")
+                elif not T.is_integer(st):
+                    self.error(s.step.pos, f"FOR step must be a whole number, found {type_name(st)}")
+                elif s.step.const_value == 0:
+                    self.error(s.step.pos, "FOR step must not be zero")
+        self.statements(s.body)
+
+    def with_(self, s: A.With) -> None:
+        t = self.expr(s.record)
+        rec = T.base_of(t)
+        if t is ERROR:
+            self.statements(s.body)
+            return
+        if not isinstance(rec, T.Record):
+            self.error(s.record.pos, f"WITH needs a record, found {type_name(t)}")
+            self.statements(s.body)
+            return
+        if not self.is_variable(s.record):
+            self.error(s.record.pos, "WITH needs a record variable")
+        self.mark_written(s.record)
+        slot = VarSym("<with>", s.pos, t, self.scope.level, self.scope.new_slot())
+        s.slot = slot  # the hidden variable that holds the record during the body
+        self.withs.append((rec, slot))
+        self.statements(s.body)
+        self.withs.pop()
+
+    def return_(self, s: A.Return) -> None:
+        if self.proc is None:
+            if s.value is not None:
+                self.error(s.pos, "RETURN with a value outside a function procedure")
+                self.expr(s.value)
+            return
+        result = self.proc.type.result
+        if result is None:
+            if s.value is not None:
+                self.error(s.value.pos, f"procedure {self.proc.name} is not a function: RETURN takes no value")
+                self.expr(s.value)
+            return
+        if s.value is None:
+            self.error(s.pos, f"function {self.proc.name} must return a value of type {type_name(result)}")
+            return
+        vt = self.value_expr(s.value)
+        if vt is ERROR:
+            return
+        self.check_assign(result, s.value, f"RETURN of {self.proc.name} expects")
+
+
+# ------------------------------------------------------------ helpers
+
+
+def kind_of(t: T.Type) -> str:
+    b = T.base_of(t)
+    return b.kind if isinstance(b, T.Basic) else ""
+
+
+def is_char_like(t: T.Type) -> bool:
+    return T.base_of(t) is T.CHAR or (isinstance(t, T.StringType) and t.length == 1)
+
+
+def type_name(t: T.Type | None) -> str:
+    if t is None:
+        return "no type"
+    if isinstance(t, T.StringType):
+        return "CHAR" if t.length == 1 else f"string of length {t.length}"
+    return str(t)
+
+
+def describe_sym(sym: Symbol) -> str:
+    kinds = {TypeSym: "type", ModuleSym: "module", ProcSym: "procedure", StdProcSym: "standard procedure",
+             ConstSym: "constant", VarSym: "variable"}
+    return f"{kinds.get(type(sym), 'name')} {sym.name}"
+
+
+def describe_expr(e: A.Expr) -> str:
+    if isinstance(e, A.Name):
+        return e.name
+    if isinstance(e, A.Field):
+        return f"{describe_expr(e.base)}.{e.name}"
+    return "expression"
+
+
+def type_size(t: T.Type) -> int:
+    b = T.base_of(t)
+    if isinstance(b, T.Array):
+        return b.length * type_size(b.elem)
+    if isinstance(b, T.Record):
+        return sum(type_size(f.type) for f in b.fields.values())
+    if b is T.CHAR or b is T.BOOLEAN:
+        return 1
+    if isinstance(b, T.Basic) and b.kind == "real":
+        return 8
+    if isinstance(b, T.Pointer | T.ProcType | T.Opaque):
+        return 8
+    return 4
+
+
+def check(mod: A.Module, natives: dict[str, NativeModule] | None = None) -> ModuleInfo:
+    return Checker(natives).check_module(mod)

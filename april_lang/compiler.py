@@ -1,0 +1,750 @@
+"""The compiler: a checked AST -> bytecode (chunk.Code objects of a chunk.Program).
+
+One pass over the annotated tree, clox style: expressions leave their value on the
+stack, statements leave the stack as they found it, conditions compile to jumps.
+Every instruction records the source position it comes from.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from april_lang import ast as A
+from april_lang import types as T
+from april_lang.checker import WHOLE, ModuleInfo, WithField
+from april_lang.chunk import Code, NativeProc, Program
+from april_lang.symbols import ConstSym, ProcSym, VarSym
+
+CMP_OPS = {"=": "EQ", "#": "NE", "<": "LT", "<=": "LE", ">": "GT", ">=": "GE"}
+NEGATED = {"EQ": "NE", "NE": "EQ", "LT": "GE", "GE": "LT", "GT": "LE", "LE": "GT"}
+
+
+def shape_of(t: T.Type) -> Any:
+    """How a value is copied: None for a scalar (shared), ("A", elem) an array, ("R", fields) a record."""
+    b = T.base_of(t)
+    if isinstance(b, T.Array):
+        return ("A", shape_of(b.elem))
+    if isinstance(b, T.OpenArray):
+        return ("A", shape_of(b.elem))
+    if isinstance(b, T.Record):
+        return ("R", tuple(shape_of(f.type) for f in b.fields.values()))
+    return None
+
+
+def arith_kind(t: T.Type) -> str:
+    b = T.base_of(t)
+    if T.is_real(b):
+        return "R"
+    if b is T.CARDINAL:
+        return "C"
+    if b is T.INTEGER or b is T.LONGINT:
+        return "I"
+    return "Z"
+
+
+class Compiler:
+    def __init__(self, info: ModuleInfo, filename: str, source: str):
+        self.info = info
+        self.prog = Program(info.name, filename, source)
+        self.code: Code = Code(info.name, 0)
+        self.proc_index: dict[int, int] = {}  # id(ProcSym) -> index in prog.codes
+        self.native_index: dict[tuple[str, str], int] = {}
+        self.loop_exits: list[list[int]] = []
+        self.pos = A.Pos(0, 0)
+
+    # ------------------------------------------------------------ units
+
+    def compile_module(self, mod: A.Module) -> Program:
+        self.prog.modules = dict(self.info.natives)
+        body = self.code
+        self.prog.codes.append(body)
+        for p in self.info.procs:
+            self.proc_index[id(p)] = len(self.prog.codes)
+            self.prog.codes.append(Code(p.qualname, p.level))
+        for p in self.info.procs:
+            self.proc(p)
+        self.code = body
+        self.prog.global_inits = self.inits(self.info.scope, 0)
+        self.code_result = None
+        self.statements(mod.body or [])
+        self.emit("RETURN", pos=mod.end_name.pos)
+        self.prog.nglobals = self.info.scope.nvars
+        body.end_pos = mod.end_name.pos
+        body.nslots = self.info.scope.nvars
+        return self.prog
+
+    def inits(self, scope: Any, first: int) -> dict[int, tuple[str, Any]]:
+        result: dict[int, tuple[str, Any]] = {}
+        for sym in scope.symbols.values():
+            if isinstance(sym, VarSym) and not sym.is_param and sym.level == scope.level and sym.index >= first:
+                result[sym.index] = self.init_of(sym.type)
+        return result
+
+    def init_of(self, t: T.Type) -> tuple[str, Any]:
+        if T.is_aggregate(t):
+            return ("agg", self.shape_const(t))
+        return ("val", T.zero_value(t))
+
+    def shape_const(self, t: T.Type) -> int:
+        self.prog.constants.append((shape_of(t), T.zero_value(t)))
+        return len(self.prog.constants) - 1
+
+    def proc(self, p: ProcSym) -> None:
+        code = self.prog.codes[self.proc_index[id(p)]]
+        saved = self.code
+        self.code = code
+        scope = p.scope
+        assert scope is not None and p.decl is not None
+        code.is_function = p.type.result is not None
+        for prm in p.type.params:
+            agg = T.is_aggregate(prm.type)
+            code.params.append(("aggref" if agg else "ref") if prm.is_var else ("agg" if agg else "val"))
+        code.nslots = scope.nvars
+        code.addressed = {
+            s.index for s in scope.symbols.values() if isinstance(s, VarSym) and s.addressed and s.level == p.level
+        }
+        code.has_nested = any(isinstance(s, ProcSym) and s.level == p.level + 1 for s in scope.symbols.values())
+        code.local_inits = self.inits(scope, 0)
+        for s in scope.symbols.values():
+            if isinstance(s, VarSym) and s.is_param and not s.is_var_param and T.is_aggregate(s.type):
+                code.local_inits[s.index] = ("copy", self.shape_const(s.type))
+        saved_result = getattr(self, "code_result", None)
+        self.code_result = p.type.result
+        self.statements(p.decl.body or [])
+        self.code_result = saved_result
+        end = p.decl.end_name.pos
+        code.end_pos = end
+        self.emit("NO_RETURN" if code.is_function else "RETURN", pos=end)
+        # slots added by WITH/CASE/FOR temporaries
+        code.nslots = max(code.nslots, scope.nvars)
+        self.code = saved
+
+    # ------------------------------------------------------------ emitting
+
+    def emit(self, op: str, a: Any = 0, b: Any = 0, pos: A.Pos | None = None) -> int:
+        return self.code.emit(op, a, b, pos or self.pos)
+
+    def here(self) -> int:
+        return len(self.code.instrs)
+
+    def const(self, value: Any) -> None:
+        self.emit("CONST", self.prog.constant(value))
+
+    def temp_slot(self) -> VarSym:
+        """A hidden variable of the current procedure (CASE selectors, FOR limits)."""
+        scope = self.info.scope if self.code.level == 0 else self.current_scope()
+        sym = VarSym("<tmp>", None, T.INTEGER, self.code.level, scope.new_slot())
+        self.code.nslots = max(self.code.nslots, scope.nvars)
+        return sym
+
+    def current_scope(self) -> Any:
+        for p in self.info.procs:
+            if self.prog.codes[self.proc_index[id(p)]] is self.code:
+                return p.scope
+        return self.info.scope
+
+    # ------------------------------------------------------------ variables
+
+    def load_var(self, sym: VarSym) -> None:
+        lvl = self.code.level
+        if sym.native_module:
+            self.emit("NATIVE_VAR", self.native_var(sym))
+        elif sym.level == 0:
+            self.emit("LOAD_G", sym.index)
+        elif sym.level == lvl:
+            self.emit("LOAD_VP" if sym.is_var_param and not T.is_aggregate(sym.type) else "LOAD_L", sym.index)
+        else:
+            op = "LOAD_UPVP" if sym.is_var_param and not T.is_aggregate(sym.type) else "LOAD_UP"
+            self.emit(op, lvl - sym.level, sym.index)
+
+    def store_var(self, sym: VarSym) -> None:
+        lvl = self.code.level
+        if sym.level == 0:
+            self.emit("STORE_G", sym.index)
+        elif sym.level == lvl:
+            self.emit("STORE_VP" if sym.is_var_param else "STORE_L", sym.index)
+        else:
+            self.emit("STORE_UPVP" if sym.is_var_param else "STORE_UP", lvl - sym.level, sym.index)
+
+    def ref_var(self, sym: VarSym) -> None:
+        lvl = self.code.level
+        if sym.level == 0:
+            self.emit("REF_G", sym.index)
+        elif sym.level == lvl:
+            self.emit("REF_VP" if sym.is_var_param else "REF_L", sym.index)
+        else:
+            self.emit("REF_UPVP" if sym.is_var_param else "REF_UP", lvl - sym.level, sym.index)
+
+    def native_var(self, sym: VarSym) -> int:
+        mod = self.info.natives[sym.native_module]
+        key = (sym.native_module, sym.name)
+        for i, (m, n, _) in enumerate(self.prog.native_vars):
+            if (m, n) == key:
+                return i
+        self.prog.native_vars.append((sym.native_module, sym.name, mod.variables.get(sym.name)))
+        return len(self.prog.native_vars) - 1
+
+    def designator(self, e: A.Expr) -> None:
+        """Push the value of a designator (for arrays and records: the list itself)."""
+        if isinstance(e, A.Name):
+            sym = e.symbol
+            if isinstance(sym, WithField):
+                self.load_var(sym.slot)
+                self.emit("FIELD", sym.field.index, pos=e.pos)
+            elif isinstance(sym, VarSym):
+                self.load_var(sym)
+            elif isinstance(sym, ProcSym):
+                self.proc_value(sym, e.pos)
+            else:
+                raise AssertionError(f"designator {e.name}")
+            return
+        if isinstance(e, A.Field):
+            sym = e.symbol
+            if isinstance(sym, T.RecordField):
+                self.designator(e.base)
+                self.emit("FIELD", sym.index, pos=e.pos)
+            elif isinstance(sym, VarSym):
+                self.load_var(sym)
+            elif isinstance(sym, ProcSym):
+                self.proc_value(sym, e.pos)
+            return
+        if isinstance(e, A.Index):
+            self.indexed(e, ref=False)
+            return
+        if isinstance(e, A.Deref):
+            self.expr(e.base)
+            if T.is_aggregate(e.type):
+                self.emit("DEREF", pos=e.pos)
+            else:
+                self.emit("REF_DEREF", pos=e.pos)
+                self.emit("LOAD_REF", pos=e.pos)
+            return
+        raise AssertionError(f"designator {e}")
+
+    def indexed(self, e: A.Index, ref: bool) -> None:
+        self.designator(e.base)
+        t = e.base.type
+        for n, ix in enumerate(e.indices):
+            last = n == len(e.indices) - 1
+            bt = T.base_of(t)
+            self.expr(ix)
+            self.pos = ix.pos
+            if isinstance(bt, T.OpenArray):
+                self.emit("REF_INDEX_OPEN" if ref and last else "INDEX_OPEN", pos=ix.pos)
+            else:
+                op = "REF_INDEX" if ref and last else "INDEX"
+                self.emit(op, bt.lo, bt.lo + bt.length - 1, pos=ix.pos)
+            t = bt.elem
+
+    def reference(self, e: A.Expr) -> None:
+        """Push a reference (container, index) to a scalar variable."""
+        if isinstance(e, A.Name | A.Field):
+            sym = e.symbol
+            if isinstance(sym, WithField):
+                self.load_var(sym.slot)
+                self.emit("REF_FIELD", sym.field.index, pos=e.pos)
+            elif isinstance(sym, VarSym):
+                self.ref_var(sym)
+            elif isinstance(sym, T.RecordField):
+                self.designator(e.base)  # type: ignore[union-attr]
+                self.emit("REF_FIELD", sym.index, pos=e.pos)
+            return
+        if isinstance(e, A.Index):
+            self.indexed(e, ref=True)
+            return
+        if isinstance(e, A.Deref):
+            self.expr(e.base)
+            self.emit("REF_DEREF", pos=e.pos)
+            return
+        raise AssertionError("reference")
+
+    def store_into(self, target: A.Expr, value: A.Expr) -> None:
+        """target := value, with copies for aggregates and checks for subranges."""
+        tt = target.type
+        if T.is_aggregate(tt):
+            self.designator(target)
+            if isinstance(value.type, T.StringType) or (T.char_array_length(T.base_of(tt)) and value.const_value
+                                                       is not None and isinstance(value.const_value, str)):
+                self.const(value.const_value)
+                self.emit("COPY_STR", pos=target.pos)
+            else:
+                self.expr(value)
+                self.emit("COPY", self.prog.constant(shape_of(tt)), pos=target.pos)
+            return
+        simple = self.simple_var(target)
+        if simple is not None:
+            self.expr(value)
+            self.range_check(tt, value.type, target.pos)
+            self.store_var(simple)
+            return
+        self.reference(target)
+        self.expr(value)
+        self.range_check(tt, value.type, target.pos)
+        self.emit("STORE_REF", pos=target.pos)
+
+    def simple_var(self, e: A.Expr) -> VarSym | None:
+        sym = getattr(e, "symbol", None)
+        if isinstance(e, A.Name | A.Field) and isinstance(sym, VarSym):
+            return sym
+        return None
+
+    def range_check(self, target: T.Type, value: T.Type | None, pos: A.Pos) -> None:
+        """Emit a CHECK when a value of type value may not fit a variable of type target."""
+        if value is None:
+            return
+        lo_t, hi_t = range_of(target)
+        if lo_t is None or value is T.ZZ:
+            return
+        lo_v, hi_v = range_of(value)
+        if lo_v is not None and lo_t <= lo_v and hi_v <= hi_t:
+            return
+        self.emit("CHECK", lo_t, hi_t, pos=pos)
+
+    def proc_value(self, sym: ProcSym, pos: A.Pos) -> None:
+        if sym.native_module:
+            raise AssertionError("native procedure value")
+        self.emit("PROC", self.proc_index[id(sym)], pos=pos)
+
+    # ------------------------------------------------------------ expressions
+
+    def expr(self, e: A.Expr) -> None:
+        saved = self.pos
+        self.pos = e.pos
+        v = e.const_value
+        if v is not None or e.type is T.NILTYPE:
+            if isinstance(v, str):
+                if len(v) == 1 and not isinstance(e.type, T.StringType):
+                    v = ord(v)
+                elif isinstance(e.type, T.StringType) and e.type.length == 1 and T.base_of(e.type) is not T.CHAR:
+                    pass
+            if isinstance(v, str):
+                self.emit("STR_ARG", self.prog.constant(v))
+            else:
+                self.const(v)
+            self.pos = saved
+            return
+        if isinstance(e, A.Name | A.Field | A.Index | A.Deref):
+            self.designator(e)
+        elif isinstance(e, A.Call):
+            self.call(e, e.args)
+        elif isinstance(e, A.Unary):
+            self.expr(e.operand)
+            if e.op == "NOT":
+                self.emit("NOT")
+            elif e.op == "-":
+                self.emit("NEG", arith_kind(e.type))
+        elif isinstance(e, A.Binary):
+            self.binary(e)
+        elif isinstance(e, A.SetLit):
+            self.set_lit(e)
+        else:
+            raise AssertionError(f"expression {e}")
+        self.pos = saved
+
+    def binary(self, e: A.Binary) -> None:
+        op = e.op
+        if op in ("AND", "OR"):
+            # Short-circuit: a AND b == IF a THEN b ELSE FALSE.
+            self.expr(e.left)
+            jump = self.emit("JUMP_IF_FALSE" if op == "AND" else "JUMP_IF_TRUE", 0)
+            self.expr(e.right)
+            done = self.emit("JUMP", 0)
+            self.code.patch(jump, self.here())
+            self.const(op == "OR")
+            self.code.patch(done, self.here())
+            return
+        if op == "IN":
+            self.expr(e.left)
+            self.expr(e.right)
+            st = T.base_of(e.right.type)
+            self.emit("IN", st.lo if isinstance(st, T.SetType) else 0, pos=e.pos)
+            return
+        self.expr(e.left)
+        self.expr(e.right)
+        t = getattr(e, "operand_type", e.left.type)
+        if isinstance(T.base_of(t), T.SetType):
+            ops = {"+": "SET_OR", "-": "SET_DIFF", "*": "SET_AND", "/": "SET_XOR", "<=": "SET_LE", ">=": "SET_GE",
+                   "=": "EQ", "#": "NE"}
+            self.emit(ops[op], pos=e.pos)
+            return
+        if op in CMP_OPS:
+            identity = isinstance(T.base_of(t), T.Pointer | T.ProcType) or T.base_of(t) is T.NILTYPE
+            self.emit(CMP_OPS[op], "P" if identity else 0, pos=e.pos)
+            return
+        if op == "/":
+            self.emit("RDIV", pos=e.pos)
+            return
+        ops = {"+": "ADD", "-": "SUB", "*": "MUL", "DIV": "DIV", "MOD": "MOD"}
+        self.emit(ops[op], arith_kind(e.type), pos=e.pos)
+
+    def set_lit(self, e: A.SetLit) -> None:
+        st = T.base_of(e.type)
+        assert isinstance(st, T.SetType)
+        mask = 0
+        dynamic = []
+        for el in e.elements:
+            lo, hi = el.lo.const_value, el.hi.const_value if el.hi is not None else el.lo.const_value
+            if lo is not None and hi is not None:
+                for x in range(lo, hi + 1):
+                    mask |= 1 << (x - st.lo)
+            else:
+                dynamic.append(el)
+        self.const(mask)
+        for el in dynamic:
+            self.expr(el.lo)
+            if el.hi is None:
+                self.emit("INCL", st.lo, st.hi, pos=el.pos)
+            else:
+                self.expr(el.hi)
+                self.emit("SET_RANGE", st.lo, st.hi, pos=el.pos)
+
+    # ------------------------------------------------------------ calls
+
+    def call(self, node: A.Node, args: list[A.Expr] | None) -> None:
+        args = args or []
+        kind = getattr(node, "call_kind", None)
+        func = node.func if isinstance(node, A.Call) else node.proc  # type: ignore[attr-defined]
+        self.pos = node.pos
+        if kind == "std":
+            self.std_call(node, node.std_name, args)  # type: ignore[attr-defined]
+            return
+        if kind == "transfer":
+            self.expr(args[0])
+            self.convert(args[0].type, func.symbol.type, node.pos)
+            return
+        ptype = T.base_of(func.type)
+        assert isinstance(ptype, T.ProcType)
+        if kind == "value":
+            self.designator(func)
+        argc = 0
+        native = kind == "native"
+        for a, p in zip(args, ptype.params):
+            argc += self.argument(a, p, native)
+        self.pos = node.pos
+        if kind == "proc":
+            self.emit("CALL", self.proc_index[id(func.symbol)], argc, pos=node.pos)
+        elif native:
+            self.emit("CALL_NATIVE", self.native(func.symbol), argc, pos=node.pos)
+            if ptype.result is not None and T.base_of(ptype.result) is T.CHAR:
+                self.emit("FROM_NATIVE", "char")
+        else:
+            self.emit("CALL_VALUE", argc, 1 if ptype.result is not None else 0, pos=node.pos)
+        if isinstance(node, A.ProcCall) and ptype.result is not None:
+            self.emit("POP")
+
+    def native(self, sym: ProcSym) -> int:
+        key = (sym.native_module or "", sym.name)
+        if key not in self.native_index:
+            impl = self.info.natives[key[0]].procs[sym.name]
+            self.native_index[key] = len(self.prog.natives)
+            self.prog.natives.append(NativeProc(key[0], sym.name, impl, sym.type.result is not None))
+        return self.native_index[key]
+
+    def argument(self, a: A.Expr, p: T.Param, native: bool) -> int:
+        """Push one argument; returns how many stack entries it takes."""
+        pt = p.type
+        if p.is_var:
+            if T.is_aggregate(pt) or T.is_aggregate(a.type):
+                self.designator(a)
+                if native:
+                    elem = pt.elem if isinstance(pt, T.OpenArray) else None
+                    if elem is not None and T.base_of(elem) is T.CHAR:
+                        self.emit("TO_NATIVE", "strref")
+                    else:
+                        self.emit("TO_NATIVE", "listref")
+                return 1
+            self.reference(a)
+            if native:
+                self.emit("TO_NATIVE", "charref" if T.base_of(pt) is T.CHAR else "ref")
+                return 1
+            return 2
+        if isinstance(pt, T.OpenArray) and T.base_of(pt.elem) is T.CHAR:
+            v = a.const_value
+            if isinstance(v, str) or (isinstance(v, int) and T.base_of(a.type) is T.CHAR):
+                s = v if isinstance(v, str) else chr(v)
+                if native:
+                    self.const(s)
+                else:
+                    self.emit("STR_ARG", self.prog.constant(s))
+                return 1
+            if T.base_of(a.type) is T.CHAR:
+                self.expr(a)
+                self.emit("TO_NATIVE", "chararray")
+                if native:
+                    self.emit("TO_NATIVE", "str")
+                return 1
+            self.expr(a)
+            if native:
+                self.emit("TO_NATIVE", "str")
+            return 1
+        self.expr(a)
+        if not isinstance(pt, T.OpenArray):
+            self.range_check(pt, a.type, a.pos)
+        if native and T.base_of(pt) is T.CHAR:
+            self.emit("TO_NATIVE", "char")
+        return 1
+
+    def convert(self, src: T.Type, dst: T.Type, pos: A.Pos) -> None:
+        """VAL(dst, x) and type transfers: conversions between ordinal and REAL types."""
+        if T.is_real(dst):
+            if not T.is_real(src):
+                self.emit("FLOAT", pos=pos)
+            return
+        if T.is_real(src):
+            self.emit("TRUNC", pos=pos)
+        elif T.base_of(src) is T.BOOLEAN:
+            self.emit("TO_INT", pos=pos)
+        lo, hi = range_of(dst)
+        if lo is not None:
+            slo, shi = range_of(src)
+            if slo is None or slo < lo or shi > hi:
+                self.emit("CHECK", lo, hi, pos=pos)
+        if T.base_of(dst) is T.BOOLEAN:
+            self.emit("TO_BOOL", pos=pos)
+
+    def std_call(self, node: A.Node, name: str, args: list[A.Expr]) -> None:
+        pos = node.pos
+        if name in ("INC", "DEC"):
+            target = args[0]
+            simple = self.simple_var(target)
+            if simple is not None:
+                self.load_var(simple)
+            else:
+                self.reference(target)
+                self.emit("DUP2")
+                self.emit("LOAD_REF")
+            if len(args) == 2:
+                self.expr(args[1])
+            else:
+                self.const(1)
+            t = target.type
+            # CHAR and enumerations step unchecked: the range check below catches overflow.
+            kind = arith_kind(t) if T.is_integer(t) else "U"
+            self.emit("ADD" if name == "INC" else "SUB", kind, pos=pos)
+            lo, hi = range_of(t)
+            if lo is not None and (isinstance(t, T.Subrange) or kind == "U"):
+                self.emit("CHECK", lo, hi, pos=pos)
+            if simple is not None:
+                self.store_var(simple)
+            else:
+                self.emit("STORE_REF", pos=pos)
+            return
+        if name in ("INCL", "EXCL"):
+            target = args[0]
+            st = T.base_of(target.type)
+            simple = self.simple_var(target)
+            if simple is not None:
+                self.load_var(simple)
+            else:
+                self.reference(target)
+                self.emit("DUP2")
+                self.emit("LOAD_REF")
+            self.expr(args[1])
+            self.emit(name, st.lo, st.hi, pos=args[1].pos)
+            if simple is not None:
+                self.store_var(simple)
+            else:
+                self.emit("STORE_REF", pos=pos)
+            return
+        if name in ("NEW", "DISPOSE"):
+            self.reference(args[0])
+            if name == "NEW":
+                target = T.base_of(args[0].type).target
+                self.emit("NEW", self.shape_const(target), pos=pos)
+            else:
+                self.emit("DISPOSE", pos=pos)
+            return
+        if name == "HALT":
+            self.emit("HALT", pos=pos)
+            return
+        if node.const_value is not None:  # type: ignore[attr-defined]
+            self.const(node.const_value)  # type: ignore[attr-defined]
+            return
+        if name == "VAL":
+            self.expr(args[1])
+            self.convert(args[1].type, args[0].symbol.type, pos)
+            return
+        a = args[0]
+        self.expr(a)
+        if name == "ABS":
+            self.emit("ABS", arith_kind(a.type), pos=pos)
+        elif name == "ODD":
+            self.emit("ODD", pos=pos)
+        elif name == "CAP":
+            self.emit("CAP", pos=pos)
+        elif name == "CHR":
+            self.emit("CHECK", 0, 255, pos=pos)
+        elif name == "FLOAT":
+            self.emit("FLOAT", pos=pos)
+        elif name == "ORD":
+            if T.base_of(a.type) is T.BOOLEAN:
+                self.emit("TO_INT", pos=pos)
+        elif name == "TRUNC":
+            self.emit("TRUNC", pos=pos)
+        elif name == "HIGH":
+            self.emit("HIGH", pos=pos)
+        else:
+            raise AssertionError(name)
+
+    # ------------------------------------------------------------ statements
+
+    def statements(self, stmts: list[A.Stmt]) -> None:
+        for s in stmts:
+            self.pos = s.pos
+            self.statement(s)
+
+    def statement(self, s: A.Stmt) -> None:
+        if isinstance(s, A.Assign):
+            self.store_into(s.target, s.value)
+        elif isinstance(s, A.ProcCall):
+            self.call(s, s.args)
+        elif isinstance(s, A.If):
+            ends = []
+            for cond, body in s.branches:
+                skip = self.cond_jump(cond, False)
+                self.statements(body)
+                ends.append(self.emit("JUMP", 0))
+                self.patch_all(skip)
+            if s.else_body:
+                self.statements(s.else_body)
+            self.patch_all(ends)
+        elif isinstance(s, A.While):
+            top = self.here()
+            out = self.cond_jump(s.cond, False)
+            self.statements(s.body)
+            self.emit("JUMP", top, pos=s.pos)
+            self.patch_all(out)
+        elif isinstance(s, A.Repeat):
+            top = self.here()
+            self.statements(s.body)
+            again = self.cond_jump(s.cond, False)
+            for j in again:
+                self.code.patch(j, top)
+        elif isinstance(s, A.Loop):
+            top = self.here()
+            self.loop_exits.append([])
+            self.statements(s.body)
+            self.emit("JUMP", top, pos=s.pos)
+            self.patch_all(self.loop_exits.pop())
+        elif isinstance(s, A.Exit):
+            self.loop_exits[-1].append(self.emit("JUMP", 0))
+        elif isinstance(s, A.For):
+            self.for_(s)
+        elif isinstance(s, A.Case):
+            self.case(s)
+        elif isinstance(s, A.With):
+            self.designator(s.record)
+            self.store_var(s.slot)
+            self.statements(s.body)
+        elif isinstance(s, A.Return):
+            if s.value is None:
+                self.emit("RETURN")
+            else:
+                # A structured result is the list itself: whoever receives it copies it.
+                self.expr(s.value)
+                self.range_check(self.code_result, s.value.type, s.value.pos)
+                self.emit("RETURN_VALUE")
+
+    def patch_all(self, jumps: list[int]) -> None:
+        for j in jumps:
+            self.code.patch(j, self.here())
+
+    def cond_jump(self, e: A.Expr, when: bool) -> list[int]:
+        """Jump (returned, to be patched) when e evaluates to `when`; fall through otherwise."""
+        self.pos = e.pos
+        if isinstance(e, A.Binary) and e.op in ("AND", "OR") and e.const_value is None:
+            if (e.op == "AND") != when:
+                # AND, jump when false: either false jumps.  OR, jump when true: either true jumps.
+                return self.cond_jump(e.left, when) + self.cond_jump(e.right, when)
+            skip = self.cond_jump(e.left, not when)
+            jumps = self.cond_jump(e.right, when)
+            self.patch_all(skip)
+            return jumps
+        if isinstance(e, A.Unary) and e.op == "NOT" and e.const_value is None:
+            return self.cond_jump(e.operand, not when)
+        self.expr(e)
+        return [self.emit("JUMP_IF_TRUE" if when else "JUMP_IF_FALSE", 0, pos=e.pos)]
+
+    def for_(self, s: A.For) -> None:
+        var = s.var.symbol
+        step = s.step.const_value if s.step is not None else 1
+        vt = var.type
+        self.expr(s.start)
+        self.range_check(vt, s.start.type, s.start.pos)
+        self.store_var(var)
+        limit = self.temp_slot()
+        self.expr(s.stop)
+        self.store_var(limit)
+        top = self.here()
+        self.load_var(var)
+        self.load_var(limit)
+        self.emit("GT" if step > 0 else "LT", pos=s.pos)
+        out = self.emit("JUMP_IF_TRUE", 0, pos=s.pos)
+        # Check the limit against the variable's range only when the loop is entered.
+        self.statements(s.body)
+        self.pos = s.pos
+        # Leave before stepping past the limit, so that the variable never overflows.
+        self.load_var(var)
+        self.load_var(limit)
+        self.emit("EQ", pos=s.pos)
+        last = self.emit("JUMP_IF_TRUE", 0, pos=s.pos)
+        self.load_var(var)
+        self.const(step)
+        self.emit("ADD", "U", pos=s.pos)
+        self.store_var(var)
+        self.emit("JUMP", top, pos=s.pos)
+        self.code.patch(out, self.here())
+        self.code.patch(last, self.here())
+
+    def case(self, s: A.Case) -> None:
+        self.expr(s.expr)
+        table: dict[int, int] = {}
+        ranges: list[tuple[int, int, int]] = []
+        jump = self.emit("CASE_JUMP", 0, pos=s.pos)
+        ends = []
+        for arm in s.arms:
+            start = self.here()
+            for lab in arm.labels:
+                lo = int(lab.lo.const_value)
+                hi = int(lab.hi.const_value) if lab.hi is not None else lo
+                if hi - lo < 256:
+                    for v in range(lo, hi + 1):
+                        table[v] = start
+                else:
+                    ranges.append((lo, hi, start))
+            self.statements(arm.body)
+            ends.append(self.emit("JUMP", 0))
+        default = self.here()
+        if s.else_body is not None:
+            self.statements(s.else_body)
+        else:
+            self.emit("CASE_FAIL", pos=s.pos)
+        self.patch_all(ends)
+        k = len(self.prog.constants)
+        self.prog.constants.append((table, tuple(ranges), default))
+        self.code.instrs[jump] = ("CASE_JUMP", k, 0)
+
+
+def range_of(t: T.Type) -> tuple[int | None, int | None]:
+    """The value range a variable of type t must keep, or (None, None) when it needs no check."""
+    if isinstance(t, T.Subrange):
+        return t.lo, t.hi
+    b = T.base_of(t)
+    if b is T.CARDINAL:
+        return 0, T.CARD_MAX
+    if b is T.INTEGER or b is T.LONGINT:
+        return T.INT_MIN, T.INT_MAX
+    if b is T.CHAR:
+        return 0, 255
+    if isinstance(b, T.Enum) and b is not T.BOOLEAN:
+        return 0, len(b.values) - 1
+    if b is WHOLE or b is T.ZZ:
+        return None, None
+    return None, None
+
+
+def compile_program(mod: A.Module, info: ModuleInfo, filename: str, source: str) -> Program:
+    return Compiler(info, filename, source).compile_module(mod)
+
+
+__all__ = ["compile_program", "Compiler", "shape_of", "ConstSym"]

@@ -1,0 +1,613 @@
+"""The front end: APRIL (PIM Modula-2) source text -> AST (april_lang/ast.py).
+
+    parse_module(source, filename)      a program module (.april, .mod)
+    parse_definition(source, filename)  a definition module
+    parse_repl(source)                  the items of one interactive input
+
+Comments are blanked by the scanner pre-pass; one lark LALR(1) parser over
+grammar/modula2.lark then lexes and parses, and builds the AST while it parses:
+the methods of _Builder are its reduction callbacks, so no parse tree is made.
+The parser is built once per process; lark caches its tables on disk, so a
+process start does not recompute them.
+
+Every failure is a CompileErrors (errors.py).  A syntax error is described the
+way a compiler would ("missing ';'"), the parser recovers -- by inserting the
+missing token, or else by skipping tokens -- and later errors are reported only
+once the parser has accepted a few tokens again, so no cascade follows.
+"""
+
+from __future__ import annotations
+
+import functools
+import re
+from itertools import islice
+from typing import Any, NamedTuple
+
+from lark import Lark, Token, Transformer, UnexpectedCharacters, UnexpectedInput, UnexpectedToken, v_args
+from lark.parsers.lalr_analysis import Shift
+
+from april_lang import ast
+from april_lang.errors import CompileErrors, Diagnostic
+from april_lang.scanner import blank_comments, position
+
+Item = ast.Import | ast.Decl | ast.Stmt
+
+
+def parse_module(source: str, filename: str = "<input>") -> ast.Module:
+    """Parse a program (or implementation) module."""
+    return _parse(source, "module")
+
+
+def parse_definition(source: str, filename: str = "<interface>") -> ast.DefinitionModule:
+    """Parse a definition module (also the interface text of a native module)."""
+    return _parse(source, "definition")
+
+
+def parse_repl(source: str) -> list[Item]:
+    """Parse one input of an interactive session: imports, declarations, statements.
+
+    When the input is merely unfinished (an open IF, PROCEDURE, comment or string),
+    the CompileErrors raised has ``incomplete`` set: the REPL should read more lines.
+    """
+    return _parse(source, "repl")
+
+
+# ---------------------------------------------------------------- the parser
+
+
+@functools.cache
+def _lark() -> Lark:
+    return Lark.open(
+        "grammar/modula2.lark",
+        rel_to=__file__,
+        parser="lalr",
+        lexer="basic",
+        start=["module", "definition", "repl"],
+        transformer=_Builder(),
+        maybe_placeholders=True,
+        cache=True,
+    )
+
+
+def _parse(source: str, start: str) -> Any:
+    cleaned = blank_comments(source)
+    errors = _SyntaxErrors(cleaned.text)
+    result = None
+    try:
+        result = _lark().parse(cleaned.text, start=start, on_error=errors.recover)
+    except UnexpectedInput as failure:
+        errors.stop(failure)
+    except _NodeError as failure:
+        errors.add(failure.pos, failure.message)
+    diagnostics = list(cleaned.errors)
+    if cleaned.errors:  # what the parser saw after a broken comment or string is noise
+        first = (cleaned.errors[0].pos.line, cleaned.errors[0].pos.col)
+        diagnostics += [
+            d for d in errors.diagnostics if (d.pos.line, d.pos.col) < first and d is not errors.at_end
+        ]
+    else:
+        diagnostics += errors.diagnostics
+    if result is not None and not diagnostics:
+        diagnostics = _end_name_errors(result)
+    if diagnostics:
+        failure = CompileErrors(diagnostics)
+        failure.incomplete = cleaned.incomplete if cleaned.errors else errors.first_at_end
+        raise failure
+    return result
+
+
+class _NodeError(Exception):
+    """A reduction callback found a malformed literal; ends the parse."""
+
+    def __init__(self, pos: ast.Pos, message: str):
+        super().__init__(message)
+        self.pos = pos
+        self.message = message
+
+
+# ---------------------------------------------------------------- syntax errors
+
+MAX_ERRORS = 20
+# After an error, the next one is reported only when the parser has accepted at
+# least this many tokens in between: errors closer than that are its echoes.
+QUIET_TOKENS = 3
+# Recovery may discard at most this many of the symbols parsed last.
+MAX_POPPED = 6
+# Good enough to count tokens between two errors (the lark lexer is slow to restart).
+_ROUGH_TOKEN = re.compile(r"""[A-Za-z0-9_]+(\.[0-9]+)?|'[^'\n]*'|"[^"\n]*"|:=|\.\.|<=|>=|<>|\S""")
+
+LITERALS = {"DECIMAL", "OCTAL", "HEX", "CHARCODE", "REAL", "STRING"}
+STATEMENT_STARTS = {"IDENT", "IF", "CASE", "WHILE", "REPEAT", "FOR", "LOOP", "EXIT", "RETURN", "WITH"}
+DECLARATION_STARTS = {"CONST", "TYPE", "VAR", "PROCEDURE", "BEGIN", "FROM", "IMPORT"}
+# Reserved words that only join the parts of a statement: missing, they are easy to name.
+CONNECTIVES = ("THEN", "DO", "OF", "TO")
+CLOSERS = ("RPAR", "RBRACK", "RBRACE")
+TERMINATORS = {"SEMICOLON", "END", "ELSE", "ELSIF", "UNTIL", "BAR", "THEN", "DO", "OF"}
+TERMINAL_WORDS = {
+    "IDENT": "identifier",
+    "DECIMAL": "number",
+    "OCTAL": "number",
+    "HEX": "number",
+    "CHARCODE": "character code",
+    "REAL": "number",
+    "STRING": "string",
+    "$END": "end of input",
+}
+
+
+class _SyntaxErrors:
+    """The parser's on_error handler: describes each error and recovers from it."""
+
+    def __init__(self, text: str):
+        self.text = text
+        self.diagnostics: list[Diagnostic] = []
+        self.first_at_end = False  # the first error is that the input ended early
+        self.at_end: Diagnostic | None = None  # the error at the end of the input
+        self._last: UnexpectedInput | None = None
+        self._last_end = -1  # offset after the last error's token
+
+    def add(self, pos: ast.Pos, message: str) -> None:
+        self.diagnostics.append(Diagnostic(pos, message))
+
+    def recover(self, error: UnexpectedInput) -> bool:
+        """Record error; True to go on parsing (lark then skips the offending token)."""
+        self._last = error
+        if isinstance(error, UnexpectedCharacters):
+            offset = error.pos_in_stream
+            self._record(offset, offset + 1, _illegal_character(error.char))
+            return len(self.diagnostics) < MAX_ERRORS
+        token = error.token
+        if token.type == "$END":
+            self._record_end(error)
+            return False
+        message, missing = self._describe(error)
+        self._record(token.start_pos, token.end_pos, message)
+        if missing is not None:
+            self._insert(error, missing)
+        else:
+            self._resynchronize(error)
+        return len(self.diagnostics) < MAX_ERRORS
+
+    def stop(self, error: UnexpectedInput) -> None:
+        """The parse ended with error (unrecovered, or too many errors)."""
+        if error is not self._last:
+            self.recover(error)
+
+    def _record(self, start: int, end: int, message: str) -> None:
+        echo = self._is_echo(start)
+        self._last_end = end
+        if not echo:
+            self.add(position(self.text, start), message)
+
+    def _record_end(self, error: UnexpectedToken) -> None:
+        end = len(self.text.rstrip())
+        if not self.diagnostics:
+            self.first_at_end = True
+        elif self._is_echo(end):
+            return
+        self.at_end = Diagnostic(position(self.text, end), _describe_end(error.expected))
+        self.diagnostics.append(self.at_end)
+
+    def _is_echo(self, offset: int) -> bool:
+        """Whether an error at offset follows the last one too closely to be news."""
+        if self._last_end < 0:
+            return False
+        if offset < self._last_end:
+            return True
+        between = _ROUGH_TOKEN.finditer(self.text, self._last_end, offset)
+        return sum(1 for _ in islice(between, QUIET_TOKENS)) < QUIET_TOKENS
+
+    def _describe(self, error: UnexpectedToken) -> tuple[str, str | None]:
+        """The message for an unexpected token, and a terminal whose insertion recovers."""
+        token, expected = error.token, error.expected
+        state = error.interactive_parser.parser_state
+        after = state.value_stack[-1] if state.value_stack else None
+        shown = _shown(token)
+        for missing, guess in self._guesses(token, expected, after):
+            if guess and _accepts(state.parse_conf.states, state.state_stack, [missing, token.type]):
+                return f"missing {_spelling(missing)}", missing
+        if "ASSIGN" in expected and "LPAR" in expected:
+            return f"expected ':=' or '(' after a designator, found {shown}", None
+        if expected == {"$END"}:
+            return f"unexpected {shown} after the end of the module", None
+        words = sorted(_spelling(t) for t in expected)
+        if len(words) <= 3:
+            return f"expected {' or '.join(words)}, found {shown}", None
+        return f"unexpected {shown}", None
+
+    @staticmethod
+    def _guesses(token: Token, expected: set[str], after: Any):
+        """(terminal, whether it plausibly is what is missing before token), most likely first."""
+        kind = token.type
+        starts_item = kind in STATEMENT_STARTS or kind in DECLARATION_STARTS
+        # `IF ... END P`: that END closed the IF, so the procedure's END is missing.
+        ended = isinstance(after, Token) and after.type == "END"
+        yield "END", ended and kind == "IDENT" and "IDENT" not in expected
+        yield "SEMICOLON", "SEMICOLON" in expected and starts_item
+        for word in CONNECTIVES:
+            yield word, word in expected and (kind in STATEMENT_STARTS or kind in LITERALS)
+        for closer in CLOSERS:
+            yield closer, closer in expected and kind in TERMINATORS
+
+    def _insert(self, error: UnexpectedToken, missing: str) -> None:
+        parser = error.interactive_parser
+        parser.feed_token(Token.new_borrow_pos(missing, _spelling(missing).strip("'"), error.token))
+        parser.feed_token(error.token)
+
+    @staticmethod
+    def _resynchronize(error: UnexpectedToken) -> None:
+        """Drop the last few symbols parsed if then the token fits (`a := b + ;` goes on at ';').
+
+        Otherwise the token is dropped (lark skips it when recover returns True).
+        """
+        state = error.interactive_parser.parser_state
+        for depth in range(1, min(MAX_POPPED, len(state.value_stack)) + 1):
+            if _accepts(state.parse_conf.states, state.state_stack[:-depth], [error.token.type]):
+                del state.state_stack[-depth:]
+                del state.value_stack[-depth:]
+                error.interactive_parser.feed_token(error.token)
+                return
+
+
+def _accepts(table: dict, state_stack: list, kinds: list[str]) -> bool:
+    """Whether the LALR automaton would shift tokens of these kinds in turn.
+
+    Runs the parse table on a copy of the state stack only, so no callback runs.
+    """
+    stack = list(state_stack)
+    for kind in kinds:
+        while True:
+            action = table[stack[-1]].get(kind)
+            if action is None:
+                return False
+            what, arg = action
+            if what is Shift:
+                stack.append(arg)
+                break
+            if arg.expansion:
+                del stack[-len(arg.expansion) :]
+            stack.append(table[stack[-1]][arg.origin.name][1])
+    return True
+
+
+def _describe_end(expected: set[str]) -> str:
+    if "END" in expected:
+        return "missing 'END'"
+    if "DOT" in expected:
+        return "missing '.' after the module's END name"
+    return "unexpected end of input"
+
+
+def _illegal_character(char: str) -> str:
+    if char in "'\"":
+        return "unterminated string"
+    if char.isprintable():
+        return f"illegal character '{char}'"
+    return f"illegal character (code {ord(char)})"
+
+
+def _shown(token: Token) -> str:
+    text = str(token) if len(token) <= 24 else f"{token[:20]}..."
+    return text if token.type == "STRING" else f"'{text}'"
+
+
+@functools.cache
+def _spelling(terminal: str) -> str:
+    """How an expected terminal is named in a message: 'END', ';', identifier."""
+    if terminal in TERMINAL_WORDS:
+        return TERMINAL_WORDS[terminal]
+    try:
+        return f"'{_lark().get_terminal(terminal).pattern.value}'"
+    except KeyError:
+        return terminal
+
+
+def _end_name_errors(unit: Any) -> list[Diagnostic]:
+    """Each module and procedure must end with its own name (gm2 checks this in its parser)."""
+    errors: list[Diagnostic] = []
+    if isinstance(unit, list):  # the items of a REPL input
+        pending = [unit]
+    else:
+        _check_end_name(unit.name, unit.end_name, errors)
+        pending = [unit.decls]
+    while pending:  # procedures nest: walk them without recursion
+        for decl in pending.pop():
+            if isinstance(decl, ast.ProcDecl):
+                _check_end_name(decl.heading.name, decl.end_name, errors)
+                pending.append(decl.decls)
+    return errors
+
+
+def _check_end_name(name: ast.Ident, end: ast.Ident, errors: list[Diagnostic]) -> None:
+    if end.name != name.name:
+        errors.append(Diagnostic(end.pos, f"END name '{end.name}' does not match '{name.name}'"))
+
+
+# ---------------------------------------------------------------- building the AST
+
+
+def _pos(token: Token) -> ast.Pos:
+    return ast.Pos(token.line, token.column)
+
+
+class _Block(NamedTuple):
+    decls: list[ast.Decl]
+    body: list[ast.Stmt] | None
+
+
+# The spellings the AST uses for operators with two spellings.
+_OPERATOR_NAMES = {"&": "AND", "<>": "#", "~": "NOT"}
+
+
+@v_args(inline=True)
+class _Builder(Transformer):
+    """One method per grammar rule (or alias): the children in, the AST node out."""
+
+    # ---- names
+
+    def ident(self, token):
+        return ast.Ident(_pos(token), str(token))
+
+    def ident_list(self, *idents):
+        return list(idents)
+
+    def qualident(self, *tokens):
+        return ast.QualIdent(_pos(tokens[0]), [str(t) for t in tokens])
+
+    # ---- compilation units
+
+    def module(self, keyword, name, _priority, *rest):
+        *imports, block, end_name = rest
+        return ast.Module(_pos(keyword), name, imports, block.decls, block.body, end_name)
+
+    def implementation_module(self, keyword, name, _priority, *rest):
+        unit = self.module(keyword, name, _priority, *rest)
+        unit.implementation = True
+        return unit
+
+    def priority(self, _value):
+        return None
+
+    def definition(self, keyword, name, *rest):
+        *items, end_name = rest
+        imports = [i for i in items if isinstance(i, ast.Import)]
+        decls = [d for d in items if isinstance(d, ast.Decl)]
+        return ast.DefinitionModule(_pos(keyword), name, imports, decls, end_name)
+
+    def export(self, *_names):
+        return None  # EXPORT QUALIFIED lists of PIM 2 and 3: everything is exported anyway
+
+    def from_import(self, keyword, module, names):
+        return ast.Import(_pos(keyword), module, names)
+
+    def plain_import(self, keyword, names):
+        return ast.Import(_pos(keyword), None, names)
+
+    def repl(self, *items):
+        return list(items)
+
+    # ---- declarations
+
+    def block(self, *children):
+        *decls, body = children
+        return _Block(decls, body)
+
+    def const_decl(self, name, value):
+        return ast.ConstDecl(name.pos, name, value)
+
+    def type_decl(self, name, typ):
+        return ast.TypeDecl(name.pos, name, typ)
+
+    opaque_or_type_decl = type_decl
+
+    def var_decl(self, names, typ):
+        return ast.VarDecl(names[0].pos, names, typ)
+
+    def proc_decl(self, heading, block, end_name):
+        return ast.ProcDecl(heading.pos, heading, block.decls, block.body, end_name)
+
+    def proc_forward(self, heading):
+        return ast.ProcForward(heading.pos, heading)
+
+    def proc_heading(self, keyword, name, formals):
+        params, result = formals if formals is not None else ([], None)
+        return ast.ProcHeading(_pos(keyword), name, params, result)
+
+    def formal_params(self, *children):
+        if children and isinstance(children[-1], ast.QualIdent):
+            return list(children[:-1]), children[-1]
+        return list(children), None
+
+    def fp_section(self, var, names, typ):
+        pos = _pos(var) if var is not None else names[0].pos
+        return ast.FormalParam(pos, names, var is not None, typ)
+
+    def formal_type(self, name):
+        return ast.FormalType(name.pos, False, name)
+
+    def open_array_type(self, keyword, name):
+        return ast.FormalType(_pos(keyword), True, name)
+
+    # ---- types
+
+    def named_type(self, name):
+        return ast.NamedType(name.pos, name)
+
+    def enum_type(self, paren, names):
+        return ast.EnumType(_pos(paren), names)
+
+    def subrange_type(self, bracket, lo, hi):
+        return ast.SubrangeType(_pos(bracket), None, lo, hi)
+
+    def based_subrange_type(self, base, lo, hi):
+        return ast.SubrangeType(base.pos, base, lo, hi)
+
+    def array_type(self, keyword, *types):
+        return ast.ArrayType(_pos(keyword), list(types[:-1]), types[-1])
+
+    def record_type(self, keyword, fields):
+        return ast.RecordType(_pos(keyword), fields)
+
+    def field_list_seq(self, *fields):
+        return list(fields)
+
+    def fields(self, names, typ):
+        return ast.FieldList(names[0].pos, names, typ)
+
+    def variant_part(self, keyword, tag, tag_type, *rest):
+        *variants, else_fields = rest
+        return ast.VariantPart(_pos(keyword), tag, tag_type, [v for v in variants if v], else_fields)
+
+    def untagged_variant_part(self, keyword, tag_type, *rest):
+        return self.variant_part(keyword, None, tag_type, *rest)
+
+    def variant(self, labels=None, fields=None):
+        return None if labels is None else (labels, fields)
+
+    def set_type(self, keyword, base):
+        return ast.SetType(_pos(keyword), base)
+
+    def pointer_type(self, keyword, target):
+        return ast.PointerType(_pos(keyword), target)
+
+    def proc_type(self, keyword, formals):
+        params, result = formals if formals is not None else ([], None)
+        return ast.ProcType(_pos(keyword), params, result)
+
+    def formal_type_list(self, *children):
+        return self.formal_params(*children)
+
+    def formal_type_item(self, var, typ):
+        return (var is not None, typ)
+
+    # ---- statements
+
+    def stmt_seq(self, *statements):
+        return list(statements)
+
+    def assign(self, target, value):
+        return ast.Assign(target.pos, target, value)
+
+    def proc_call(self, proc, args):
+        return ast.ProcCall(proc.pos, proc, args)
+
+    def actual_params(self, args):
+        return args if args is not None else []
+
+    def if_stmt(self, keyword, cond, body, *rest):
+        *elsifs, else_body = rest
+        return ast.If(_pos(keyword), [(cond, body), *elsifs], else_body)
+
+    def elsif(self, cond, body):
+        return (cond, body)
+
+    def case_stmt(self, keyword, expr, *rest):
+        *arms, else_body = rest
+        return ast.Case(_pos(keyword), expr, arms, else_body)
+
+    def case_arm(self, labels, body):
+        return ast.CaseArm(labels[0].pos, labels, body)
+
+    def case_label_list(self, *labels):
+        return list(labels)
+
+    def case_label(self, lo, hi):
+        return ast.CaseLabel(lo.pos, lo, hi)
+
+    def while_stmt(self, keyword, cond, body):
+        return ast.While(_pos(keyword), cond, body)
+
+    def repeat_stmt(self, keyword, body, cond):
+        return ast.Repeat(_pos(keyword), body, cond)
+
+    def for_stmt(self, keyword, var, start, stop, step, body):
+        return ast.For(_pos(keyword), ast.Name(_pos(var), str(var)), start, stop, step, body)
+
+    def loop_stmt(self, keyword, body):
+        return ast.Loop(_pos(keyword), body)
+
+    def exit_stmt(self, keyword):
+        return ast.Exit(_pos(keyword))
+
+    def return_stmt(self, keyword, value):
+        return ast.Return(_pos(keyword), value)
+
+    def with_stmt(self, keyword, record, body):
+        return ast.With(_pos(keyword), record, body)
+
+    # ---- expressions
+
+    def binary(self, left, op, right):
+        return ast.Binary(left.pos, _OPERATOR_NAMES.get(op, str(op)), left, right)
+
+    def unary(self, op, operand):
+        return ast.Unary(_pos(op), _OPERATOR_NAMES.get(op, str(op)), operand)
+
+    def _operator(self, token):
+        return token
+
+    rel_op = add_op = mul_op = sign = not_op = _operator
+
+    def decimal(self, token):
+        return ast.IntLit(_pos(token), _integer(token, token, 10))
+
+    def octal(self, token):
+        return ast.IntLit(_pos(token), _integer(token, token[:-1], 8))
+
+    def hex(self, token):
+        return ast.IntLit(_pos(token), _integer(token, token[:-1], 16))
+
+    def char_code(self, token):
+        code = _integer(token, token[:-1], 8)
+        if code > 0o377:
+            raise _NodeError(_pos(token), f"character code {token} is out of range (0C..377C)")
+        return ast.CharLit(_pos(token), chr(code))
+
+    def real(self, token):
+        return ast.RealLit(_pos(token), float(token))
+
+    def string(self, token):
+        return ast.StringLit(_pos(token), str(token)[1:-1])
+
+    def set_cons(self, type_name, brace, *elements):
+        if type_name is None:
+            return ast.SetLit(_pos(brace), None, list(elements))
+        return ast.SetLit(type_name.pos, _qualident(type_name), list(elements))
+
+    def set_elem(self, lo, hi):
+        return ast.SetElem(lo.pos, lo, hi)
+
+    def name(self, token):
+        return ast.Name(_pos(token), str(token))
+
+    def field(self, base, token):
+        return ast.Field(base.pos, base, str(token))
+
+    def index(self, base, indices):
+        return ast.Index(base.pos, base, indices)
+
+    def deref(self, base):
+        return ast.Deref(base.pos, base)
+
+    def call(self, func, args):
+        return ast.Call(func.pos, func, args)
+
+    def exp_list(self, *exprs):
+        return list(exprs)
+
+
+def _integer(token: Token, digits: str, base: int) -> int:
+    try:
+        return int(digits, base)
+    except ValueError:  # Python refuses to convert thousands of decimal digits
+        raise _NodeError(_pos(token), f"number '{token[:20]}...' is too long") from None
+
+
+def _qualident(designator: ast.Name | ast.Field) -> ast.QualIdent:
+    """The type name before a set constructor, T{...} or M.T{...}, as a QualIdent."""
+    parts = []
+    while isinstance(designator, ast.Field):
+        parts.append(designator.name)
+        designator = designator.base
+    parts.append(designator.name)
+    return ast.QualIdent(designator.pos, parts[::-1])

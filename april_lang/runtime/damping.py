@@ -1,0 +1,115 @@
+"""The generalized-damping control law of the paper's §3.2, on plain numpy data.
+
+    force:     ΔẊc = K · (Fd − Fc)          Fc = cMs · Fs (done by the caller)
+    proximity: ΔẊc = C · (Dd − Dc)
+    both:      Ẋc  = Ẋd + ΔẊc              (then rQc takes Ẋc to the robot frame)
+
+Everything here is in the compliance frame and in the language's units: forces N
+and N·m, distances mm, velocities mm/s and deg/s. Und components of a setpoint
+(NaN) take no part in the error.
+
+Default gains (derivation in docs/control.md): with a contact stiffness S ≈ 2 N/mm
+and one period T of delay the force loop f[n+1] = f[n] + S·k·T·e[n−1] has the
+characteristic polynomial z² − z + g, g = S·k·T: real, well-damped roots need
+g ≤ 1/4. At T = 28 ms that gives k ≤ 4.46 (mm/s)/N; k33 = 4 gives g = 0.22 at 28 ms
+(0.008 at 1 ms) and a steady slope-following error of ż/k = 3.6/4 = 0.9 N on a 20°
+slope at 10 mm/s.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from april_lang.runtime.values import NO_ECHO
+
+K_FORCE = 4.0  # (mm/s)/N on a translational axis with a non-zero force setpoint
+K_TORQUE = 20.0  # (deg/s)/(N·m) on a rotational axis with a non-zero torque setpoint
+C_Z = 3.5  # (mm/s)/mm: z from each of RF and LF (c31 = c32, in magnitude)
+C_RX = 10.0  # (deg/s)/mm: θx from the RF−LF difference (c41 = −c42, in magnitude)
+MAX_CORR_V = 50.0  # mm/s: bound on the translational correction (approach from no echo)
+MAX_CORR_W = 30.0  # deg/s: bound on the rotational correction
+MAX_NOMINAL_W = 30.0  # deg/s: bound on the nominal rotation toward the target
+SETTLE_TIME = 0.1  # s: the nominal velocity slows to error/SETTLE_TIME near the target
+COMPLIANT_RATIO = 0.1  # a K row is compliant when it is ≥ 10% of the largest row of its kind
+
+RF, LF = 0, 1
+
+
+def default_gain(setpoint: np.ndarray) -> np.ndarray:
+    """Diagonal K: K_FORCE / K_TORQUE on the axes with a defined, non-zero setpoint, 0 elsewhere."""
+    active = ~np.isnan(setpoint) & (np.abs(np.nan_to_num(setpoint)) > 0.0)
+    k = np.where(np.arange(6) < 3, K_FORCE, K_TORQUE)
+    return np.diag(np.where(active, k, 0.0))
+
+
+def default_correction(rf_side: float) -> np.ndarray:
+    """C of the paper's Fig. 4d: rows z and θx from RF and LF.
+
+    The compliance frame's +Z looks along the sensors, toward the surface, so moving +z
+    shortens both distances: z must move by −(mean error), i.e. c31 = c32 = −C_Z (the
+    paper's "positive" c's assume its figure's axis sense). ``rf_side`` is the sign of
+    RF's y coordinate in the compliance frame (LF sits on the other side): rotating +θx
+    brings the sensor on +y closer, so θ̇x = −C_RX·(e₊ − e₋) with e = d_set − d.
+    """
+    c = np.zeros((6, 6))
+    c[2, RF] = c[2, LF] = -C_Z
+    c[3, RF] = -C_RX * rf_side
+    c[3, LF] = C_RX * rf_side
+    return c
+
+
+def compliant_axes(matrix: np.ndarray, setpoint: np.ndarray) -> np.ndarray:
+    """Which velocity axes take the correction only (no nominal velocity).
+
+    A row of K (or C) counts when it acts on a defined setpoint component with a gain of
+    at least COMPLIANT_RATIO of the largest such row among the translational (or the
+    rotational) rows: the paper's 'small' k's (Fig. 4a) leave an axis non-compliant."""
+    defined = ~np.isnan(setpoint)
+    strength = np.max(np.abs(matrix[:, defined]), axis=1) if defined.any() else np.zeros(6)
+    out = np.zeros(6, dtype=bool)
+    for group in (slice(0, 3), slice(3, 6)):
+        top = strength[group].max()
+        if top > 0.0:
+            out[group] = strength[group] >= COMPLIANT_RATIO * top
+    return out
+
+
+def force_correction(gain: np.ndarray, setpoint: np.ndarray, measured: np.ndarray) -> np.ndarray:
+    """ΔẊc = K·(Fd − Fc), Und components of Fd left out."""
+    error = np.where(np.isnan(setpoint), 0.0, setpoint - measured)
+    return gain @ error
+
+
+def proximity_correction(
+    corr: np.ndarray, setpoint: np.ndarray, measured: np.ndarray, max_range: float
+) -> np.ndarray:
+    """ΔẊc = C·(Dd − Dc); a sensor with no echo counts as at the end of its range,
+    so a proximity motion approaches from free space by itself."""
+    seen = np.where(measured >= NO_ECHO, max_range, measured)
+    error = np.where(np.isnan(setpoint), 0.0, setpoint - seen)
+    return corr @ error
+
+
+def clamp_correction(dx: np.ndarray) -> np.ndarray:
+    out = dx.copy()
+    for part, top in ((slice(0, 3), MAX_CORR_V), (slice(3, 6), MAX_CORR_W)):
+        n = float(np.linalg.norm(out[part]))
+        if n > top:
+            out[part] *= top / n
+    return out
+
+
+def nominal_velocity(error: np.ndarray, compliant: np.ndarray, speed: float) -> np.ndarray:
+    """Ẋd: toward the target on the non-compliant axes, magnitude Speed (mm/s), slowing
+    down within SETTLE_TIME of it; rotations are paced to arrive with the translation.
+
+    ``error`` is the target relative to the compliance frame: (x, y, z mm, rotation
+    vector deg), in compliance-frame axes."""
+    free = np.where(compliant, 0.0, error)
+    dist = float(np.linalg.norm(free[:3]))
+    time_to_go = max(dist / speed, SETTLE_TIME) if speed > 0 else SETTLE_TIME
+    vel = free / time_to_go
+    w = float(np.linalg.norm(vel[3:]))
+    if w > MAX_NOMINAL_W:
+        vel[3:] *= MAX_NOMINAL_W / w
+    return vel

@@ -1,0 +1,189 @@
+"""FRAME arithmetic: 4×4 homogeneous transforms in the language's units (mm, degrees).
+
+``Trans(x, y, z, rx, ry, rz)`` is the translation (x, y, z) followed by the
+rotation R = Rz(rz)·Ry(ry)·Rx(rx) (SPEC §1). ``decompose`` is its inverse; at
+gimbal lock (|ry| = 90°, where only rx − rz or rx + rz is defined) it returns
+rz = 0 and puts the whole rotation about the vertical into rx.
+
+Besides frames, this module holds the two 6×6 transforms of the paper's §3.2:
+the wrench transform (cMs, force/torque from one frame to another with the
+moment arm) and the twist transform (rQc, velocities from one frame to another),
+plus the unit conversions at the SI backend boundary.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+MM = 1e-3  # metres per mm
+DEG = math.pi / 180.0  # radians per degree
+GIMBAL_EPS = 1e-9
+
+
+def rot_x(deg: float) -> np.ndarray:
+    c, s = math.cos(deg * DEG), math.sin(deg * DEG)
+    return np.array([[1, 0, 0], [0, c, -s], [0, s, c]], dtype=float)
+
+
+def rot_y(deg: float) -> np.ndarray:
+    c, s = math.cos(deg * DEG), math.sin(deg * DEG)
+    return np.array([[c, 0, s], [0, 1, 0], [-s, 0, c]], dtype=float)
+
+
+def rot_z(deg: float) -> np.ndarray:
+    c, s = math.cos(deg * DEG), math.sin(deg * DEG)
+    return np.array([[c, -s, 0], [s, c, 0], [0, 0, 1]], dtype=float)
+
+
+def homogeneous(rot: np.ndarray, pos: np.ndarray) -> np.ndarray:
+    f = np.eye(4)
+    f[:3, :3] = rot
+    f[:3, 3] = pos
+    return f
+
+
+def trans(x: float, y: float, z: float, rx: float = 0.0, ry: float = 0.0, rz: float = 0.0) -> np.ndarray:
+    """Trans(x, y, z, rx, ry, rz) in mm and degrees."""
+    return homogeneous(rot_z(rz) @ rot_y(ry) @ rot_x(rx), np.array([x, y, z], dtype=float))
+
+
+def rpy_of(rot: np.ndarray) -> tuple[float, float, float]:
+    """(rx, ry, rz) in degrees with rot = Rz(rz)·Ry(ry)·Rx(rx); rz = 0 at gimbal lock."""
+    cy = math.hypot(rot[0, 0], rot[1, 0])
+    ry = math.atan2(-rot[2, 0], cy)
+    if cy > GIMBAL_EPS:
+        rx = math.atan2(rot[2, 1], rot[2, 2])
+        rz = math.atan2(rot[1, 0], rot[0, 0])
+    else:
+        # ry = ±90°: R = [[0, ±sin(rx∓rz)...]]; with rz = 0 the first row is (0, ±sin rx, ±cos rx).
+        rz = 0.0
+        sign = 1.0 if ry > 0 else -1.0
+        rx = math.atan2(sign * rot[0, 1], rot[1, 1])
+    return rx / DEG, ry / DEG, rz / DEG
+
+
+def decompose(f: np.ndarray) -> tuple[float, float, float, float, float, float]:
+    """The inverse of trans: (x, y, z, rx, ry, rz), mm and degrees."""
+    rx, ry, rz = rpy_of(f[:3, :3])
+    return float(f[0, 3]), float(f[1, 3]), float(f[2, 3]), rx, ry, rz
+
+
+def null() -> np.ndarray:
+    return np.eye(4)
+
+
+def compose(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return a @ b
+
+
+def inverse(a: np.ndarray) -> np.ndarray:
+    """Inverse of a rigid transform (exact: Rᵀ and −Rᵀp)."""
+    rt = a[:3, :3].T
+    return homogeneous(rt, -rt @ a[:3, 3])
+
+
+def shift(f: np.ndarray, dx: float, dy: float, dz: float) -> np.ndarray:
+    """f translated along the world axes."""
+    g = f.copy()
+    g[:3, 3] += (dx, dy, dz)
+    return g
+
+
+def distance(a: np.ndarray, b: np.ndarray) -> float:
+    return float(np.linalg.norm(a[:3, 3] - b[:3, 3]))
+
+
+# ---------------------------------------------------------------- SI <-> mm/deg
+
+
+def to_si(f_mm: np.ndarray) -> np.ndarray:
+    """A frame in mm to the same frame in m."""
+    g = f_mm.copy()
+    g[:3, 3] *= MM
+    return g
+
+
+def from_si(f_m: np.ndarray) -> np.ndarray:
+    """A frame in m to the same frame in mm."""
+    g = np.array(f_m, dtype=float)
+    g[:3, 3] /= MM
+    return g
+
+
+# Velocity 6-vectors: (mm/s, deg/s) -> (m/s, rad/s).
+TWIST_TO_SI = np.array([MM, MM, MM, DEG, DEG, DEG])
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b for 3-vectors (np.cross is general and costs tens of µs per call; this runs
+    every control period)."""
+    return skew(a) @ b
+
+
+def skew(p: np.ndarray) -> np.ndarray:
+    return np.array([[0.0, -p[2], p[1]], [p[2], 0.0, -p[0]], [-p[1], p[0], 0.0]])
+
+
+def wrench_transform(a_from_b: np.ndarray) -> np.ndarray:
+    """The 6×6 matrix taking a wrench (f N, m N·m about b's origin, in b's axes) to the same
+    wrench in a's axes about a's origin. ``a_from_b`` is frame b relative to a, in mm
+    (the moment arm is converted to metres): f_a = R f_b, m_a = R m_b + p × (R f_b)."""
+    rot = a_from_b[:3, :3]
+    p = a_from_b[:3, 3] * MM
+    w = np.zeros((6, 6))
+    w[:3, :3] = rot
+    w[3:, 3:] = rot
+    w[3:, :3] = skew(p) @ rot
+    return w
+
+
+def twist_rotation(rot: np.ndarray) -> np.ndarray:
+    """The 6×6 matrix expressing a twist (v, ω) given in a frame's axes in another's axes
+    (the rotation part of rQc; the reference point does not change)."""
+    q = np.zeros((6, 6))
+    q[:3, :3] = rot
+    q[3:, 3:] = rot
+    return q
+
+
+def shift_twist_point(twist: np.ndarray, offset: np.ndarray) -> np.ndarray:
+    """The same rigid motion described at a point displaced by ``offset`` (same axes, same
+    length unit as twist's v): v' = v + ω × offset."""
+    out = twist.copy()
+    out[:3] = twist[:3] + cross(twist[3:], offset)
+    return out
+
+
+def rotation_vector(rot: np.ndarray) -> np.ndarray:
+    """Axis·angle (radians) of a rotation matrix."""
+    cos_a = max(-1.0, min(1.0, (np.trace(rot) - 1.0) / 2.0))
+    angle = math.acos(cos_a)
+    axis = np.array([rot[2, 1] - rot[1, 2], rot[0, 2] - rot[2, 0], rot[1, 0] - rot[0, 1]])
+    if angle < 1e-9:
+        return axis / 2.0
+    if math.pi - angle < 1e-6:
+        # near 180°: the axis from the symmetric part
+        m = (rot + np.eye(3)) / 2.0
+        k = int(np.argmax(np.diag(m)))
+        ax = m[:, k] / math.sqrt(max(m[k, k], 1e-12))
+        return ax * angle
+    return axis * (angle / (2.0 * math.sin(angle)))
+
+
+def rotation_from_vector(v: np.ndarray) -> np.ndarray:
+    """Rodrigues: the rotation of axis·angle v (radians)."""
+    angle = float(np.linalg.norm(v))
+    if angle < 1e-12:
+        return np.eye(3) + skew(v)
+    k = skew(v / angle)
+    return np.eye(3) + math.sin(angle) * k + (1.0 - math.cos(angle)) * (k @ k)
+
+
+def interpolate(a: np.ndarray, b: np.ndarray, s: float) -> np.ndarray:
+    """The frame a fraction s of the way from a to b: straight line for the origin,
+    rotation about the fixed axis of a⁻¹b for the orientation."""
+    rel = a[:3, :3].T @ b[:3, :3]
+    rot = a[:3, :3] @ rotation_from_vector(rotation_vector(rel) * s)
+    return homogeneous(rot, a[:3, 3] + s * (b[:3, 3] - a[:3, 3]))

@@ -1,0 +1,170 @@
+"""Position-controlled motions: joint-interpolated (Move, MoveJ, Ready, Appro) and
+straight-line (MoveS, Depart), and Delay.
+
+Every motion is planned whole before the arm moves (so an unreachable pose or a
+joint limit is reported first), then streamed to the backend as one joint
+set-point per control period. Profiles are trapezoidal in a path parameter s ∈ [0, 1]:
+for joint motions every joint follows the same s(t), timed by the joint that needs
+longest under its velocity and acceleration limits; for straight lines s(t) is timed
+by Speed (mm/s) and the rotation's angular-speed limit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from april_lang.runtime import frames
+from april_lang.runtime.values import Status
+
+if TYPE_CHECKING:
+    from april_lang.runtime.robot import Robot
+
+JOINT_SPEED_FRACTION = 0.5  # of the backend's joint-speed limits
+JOINT_ACCEL_TIME = 0.3  # s to reach a joint motion's top speed
+LINE_ACCEL_TIME = 0.2  # s to reach Speed on a straight line
+LINE_MAX_W = 45.0  # deg/s: orientation change on a straight line
+LINE_KNOT_MM = 5.0  # straight lines are solved by IK every 5 mm or 2°, joints interpolated between
+LINE_KNOT_DEG = 2.0
+SETTLE_TOL = math.radians(0.01)  # a motion ends when the joints are this close to the goal ...
+SETTLE_QD = math.radians(0.05)  # ... and this slow
+SETTLE_MAX = 1.0  # s: waiting longer than this for settling is not an error, the motion just ends
+
+
+@dataclass(frozen=True)
+class Trapezoid:
+    """A normalized trapezoidal profile: s from 0 to 1 in `duration` seconds."""
+
+    duration: float
+    accel_time: float
+
+    @staticmethod
+    def timed(length: float, vmax: float, accel_time: float) -> Trapezoid:
+        """For a path of `length` at top speed vmax reached in accel_time."""
+        if length <= 0.0 or vmax <= 0.0:
+            return Trapezoid(0.0, 0.0)
+        amax = vmax / accel_time
+        if length >= vmax * accel_time:
+            return Trapezoid(length / vmax + accel_time, accel_time)
+        ta = math.sqrt(length / amax)
+        return Trapezoid(2.0 * ta, ta)
+
+    def at(self, t: float) -> tuple[float, float]:
+        """(s, ds/dt) at time t."""
+        total, ta = self.duration, self.accel_time
+        if total <= 0.0 or t >= total:
+            return 1.0, 0.0
+        if t <= 0.0:
+            return 0.0, 0.0
+        vp = 1.0 / (total - ta)
+        if t < ta:
+            return 0.5 * vp / ta * t * t, vp * t / ta
+        if t <= total - ta:
+            return vp * (t - 0.5 * ta), vp
+        rest = total - t
+        return 1.0 - 0.5 * vp / ta * rest * rest, vp * rest / ta
+
+
+def joint_motion(robot: Robot, q_goal: np.ndarray, name: str) -> Status:
+    """Move every joint to q_goal (rad) on one synchronized trapezoid."""
+    q0 = robot.q_set.copy()
+    delta = q_goal - q0
+    vmax = robot.backend.velocity_limits() * JOINT_SPEED_FRACTION
+    profile = max(
+        (Trapezoid.timed(abs(d), v, JOINT_ACCEL_TIME) for d, v in zip(delta, vmax, strict=True)),
+        key=lambda p: p.duration,
+    )
+    return _stream(robot, name, profile, lambda s: q0 + s * delta, lambda s, ds: ds * delta, q_goal)
+
+
+@dataclass(frozen=True)
+class LinePlan:
+    """A straight line solved by IK at knots evenly spaced in s; joints interpolated between."""
+
+    path: np.ndarray  # (n, 6) rad
+    profile: Trapezoid
+
+    def q_at(self, s: float) -> np.ndarray:
+        n = len(self.path)
+        i = min(int(s * (n - 1)), n - 2)
+        u = s * (n - 1) - i
+        return self.path[i] + u * (self.path[i + 1] - self.path[i])
+
+    def qd_at(self, s: float, ds: float) -> np.ndarray:
+        n = len(self.path)
+        i = min(int(s * (n - 1)), n - 2)
+        return ds * (n - 1) * (self.path[i + 1] - self.path[i])
+
+
+def plan_line(robot: Robot, goal_tool_mm: np.ndarray) -> LinePlan | None:
+    """Plan a straight line of the tool to goal (mm), orientation about a fixed axis, at Speed;
+    None (robot.refused_status says why) when a knot is out of reach or past a limit."""
+    start_tool = robot.here()
+    tool_inv = frames.inverse(robot.tool_mm)
+    length = frames.distance(start_tool, goal_tool_mm)
+    turn = math.degrees(
+        float(np.linalg.norm(frames.rotation_vector(start_tool[:3, :3].T @ goal_tool_mm[:3, :3])))
+    )
+    knots_n = max(2, int(math.ceil(max(length / LINE_KNOT_MM, turn / LINE_KNOT_DEG))) + 1)
+    knots = [robot.q_set.copy()]
+    for s in np.linspace(0.0, 1.0, knots_n)[1:]:
+        pose = frames.interpolate(start_tool, goal_tool_mm, float(s)) @ tool_inv
+        sol = robot.solve_ik(pose, knots[-1])
+        if sol is None:
+            return None
+        knots.append(sol)
+    if length / robot.speed_mm_s >= turn / LINE_MAX_W:
+        profile = Trapezoid.timed(length, robot.speed_mm_s, LINE_ACCEL_TIME)
+    else:
+        profile = Trapezoid.timed(turn, LINE_MAX_W, LINE_ACCEL_TIME)
+    return LinePlan(np.array(knots), profile)
+
+
+def line_motion(robot: Robot, plan: LinePlan, name: str) -> Status:
+    return _stream(robot, name, plan.profile, plan.q_at, plan.qd_at, plan.path[-1])
+
+
+def _stream(robot: Robot, name: str, profile: Trapezoid, q_of_s, qd_of_s, q_goal: np.ndarray) -> Status:
+    """Send one set-point per period (the pose due at the end of the period), then settle."""
+    period = robot.period_s
+    t = 0.0
+    while t < profile.duration:
+        sample = robot.begin_period(name)
+        if sample.stop is not None:
+            return sample.stop
+        t_next = min(t + period, profile.duration)
+        s, ds = profile.at(t_next)
+        robot.command_joints(q_of_s(s), qd_of_s(s, ds))
+        robot.end_period()
+        t = t_next
+    robot.command_joints(q_goal, np.zeros(6))
+    waited = 0.0
+    while waited < SETTLE_MAX:
+        sample = robot.begin_period(name)
+        if sample.stop is not None:
+            return sample.stop
+        robot.end_period()
+        waited += period
+        if np.max(np.abs(sample.q - q_goal)) < SETTLE_TOL and np.max(np.abs(sample.qd)) < SETTLE_QD:
+            break
+    return Status.Ok
+
+
+def delay(robot: Robot, seconds: float) -> Status:
+    """Hold the last set-point for `seconds` of simulated time."""
+    periods = int(round(seconds / robot.period_s))
+    for _ in range(periods):
+        sample = robot.begin_period("Delay")
+        if sample.stop is not None:
+            return sample.stop
+        robot.end_period()
+    return Status.Ok
+
+
+def joint_goal_for_tool(robot: Robot, tool_pose_mm: np.ndarray) -> np.ndarray | None:
+    """IK for a tool pose (mm) from the present set-point; None (and refused_status set) when impossible."""
+    flange = tool_pose_mm @ frames.inverse(robot.tool_mm)
+    return robot.solve_ik(flange, robot.q_set)

@@ -1,0 +1,399 @@
+"""The robot library as one Python object, in the language's units (mm, degrees, s, N).
+
+The language's Frames/Robot/Sensors/World native modules wrap a ``Robot``; it talks
+to the arm only through ``sim.backend.RobotBackend`` (SI units).
+
+Every motion runs as a sequence of control periods (``period_ms``, 1..28; default
+28 ms, the MK-II's ALTER cycle of the paper). A period is
+
+    begin_period: sample the arm and the sensors, write the trace row, run the safety
+                  checks (step budget, over-force with one period of prediction);
+    the motion computes and sends its command (joint set-point or ALTER twist);
+    end_period:   the backend steps one period.
+
+Safety stops (OverForce, ContactLost, OutOfReach, JointLimit) leave the arm held and
+still; with Tolerate(FALSE) they then raise SafetyStop, with Tolerate(TRUE) the motion
+ends with that Status.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from april_lang.runtime import compmove, frames, kinematics, motions
+from april_lang.runtime.errors import RuntimeFault, SafetyStop
+from april_lang.runtime.trace import Trace
+from april_lang.runtime.values import (
+    IR_SENSORS,
+    NO_ECHO,
+    Correction,
+    Distances,
+    EndCond,
+    Force,
+    Gain,
+    Sensor,
+    Status,
+)
+from april_lang.runtime.wrist import ForceReader, ProxReader
+from sim.backend import RobotBackend
+
+RATED_LIMIT = (58.8, 58.8, 58.8, 3.92, 3.92, 1.96)  # N, N·m: the sensor's range (SPEC §4)
+DEFAULT_PERIOD_MS = 28
+DEFAULT_SPEED = 50.0  # mm/s
+STILL_QD = math.radians(0.02)  # rad/s: "still" after a stop
+STOP_MAX = 2.0  # s: longest wait for the arm to come to rest after a stop
+TARE_SAMPLES = 16
+
+
+@dataclass
+class Sample:
+    """What one control period saw at its start."""
+
+    t: float
+    q: np.ndarray  # rad
+    qd: np.ndarray  # rad/s
+    flange: np.ndarray  # 4×4, mm
+    wrench: np.ndarray  # sensor frame, gravity-compensated and tared, N / N·m
+    ir: np.ndarray | None  # mm (NO_ECHO where nothing), None when not sampled
+    us: float | None  # mm (NO_ECHO), None when not sampled
+    stop: Status | None = None  # set when a tolerated safety stop ended the motion here
+
+
+@dataclass
+class MotionContext:
+    """What the period loop needs to know of the motion running."""
+
+    name: str
+    frame: np.ndarray  # the trace frame relative to the flange, mm (compliance frame, else the tool)
+    sample_prox: bool  # sample the IR sensors and the ultrasound each period
+    cms: np.ndarray  # 6×6: sensor-frame wrench -> trace frame
+
+
+class Robot:
+    def __init__(
+        self,
+        backend: RobotBackend,
+        period_ms: int = DEFAULT_PERIOD_MS,
+        seed: int = 0,
+        trace_path: str | None = None,
+        max_steps: int | None = None,
+        trace_sensors: bool = False,
+    ):
+        if not 1 <= period_ms <= 28:
+            raise RuntimeFault(f"the control period must be 1..28 ms, not {period_ms}")
+        self.backend = backend
+        self.seed = seed
+        self.period_s = period_ms / 1000.0
+        self.max_steps = max_steps
+        self.trace_sensors = trace_sensors
+        self.trace = Trace(trace_path) if trace_path else None
+        self.steps = 0
+        self.source_line = 0  # the caller sets the APRIL source line of each library call
+        self.lower, self.upper = backend.joint_limits()
+        self.force_reader = ForceReader(backend)
+        self.prox_reader = ProxReader(backend)
+        self.sensor_in_flange_mm = frames.from_si(backend.sensor_frame())
+        self.tool_mm = frames.null()
+        self.force_ref_mm: np.ndarray | None = None  # None: the sensor frame
+        self.prox_ref_mm = frames.from_si(backend.gripper_frame())
+        self.speed_mm_s = DEFAULT_SPEED
+        self.gain: Gain | None = None  # None: the defaults of damping.default_gain
+        self.correction: Correction | None = None
+        self.tolerating = False
+        self.limit = np.array(RATED_LIMIT)
+        self.last_status = Status.Ok
+        self.refused_status = Status.Ok
+        self.refused_message = ""
+        self.user_objects: dict[str, np.ndarray] = {}
+        self.q_set = backend.joint_positions().copy()
+        self.force_cms = self.wrench_to(self.sensor_in_flange_mm)
+        self.motion = self.context("Idle", self.tool_mm, False)
+        self.prev_force: np.ndarray | None = None
+        self.tare()
+
+    # ================================================================ the period loop
+
+    def begin_period(self, name: str) -> Sample:
+        if self.max_steps is not None and self.steps >= self.max_steps:
+            self._halt_arm(name, "")
+            self.flush()
+            raise RuntimeFault(f"the run reached the --max-steps limit of {self.max_steps} control periods")
+        sample = self.sample(self.motion.sample_prox or self.trace_sensors)
+        force = self.force_cms @ sample.wrench
+        self.write_row(sample, name, "")
+        over = self.over_force(force)
+        self.prev_force = force
+        if over is not None:
+            sample.stop = self.safety_stop(Status.OverForce, over)
+        return sample
+
+    def end_period(self) -> None:
+        self.steps += 1
+        self.backend.step(self.period_s)
+
+    def sample(self, with_prox: bool) -> Sample:
+        b = self.backend
+        flange_m = b.flange_pose()
+        wrench = self.force_reader.compensated(b.read_force(), flange_m)
+        ir = us = None
+        if with_prox:
+            ir = self.prox_reader.distances(b.read_ir())
+            u = b.read_ultrasound()
+            us = NO_ECHO if u is None else u * 1000.0
+        return Sample(
+            b.time(), b.joint_positions(), b.joint_velocities(), frames.from_si(flange_m), wrench, ir, us
+        )
+
+    def wrench_to(self, frame_in_flange: np.ndarray) -> np.ndarray:
+        """cMs: the 6×6 taking a sensor-frame wrench to a frame fixed to the flange (mm)."""
+        return frames.wrench_transform(frames.inverse(frame_in_flange) @ self.sensor_in_flange_mm)
+
+    def context(self, name: str, frame: np.ndarray, sample_prox: bool) -> MotionContext:
+        return MotionContext(name, frame, sample_prox, self.wrench_to(frame))
+
+    def write_row(self, sample: Sample, name: str, status: str) -> None:
+        if self.trace is None:
+            return
+        pose = frames.decompose(sample.flange @ self.motion.frame)
+        wrench = self.motion.cms @ sample.wrench
+        self.trace.row(
+            sample.t, pose, wrench, sample.ir, sample.us, name, self.source_line, status, np.degrees(sample.q)
+        )
+
+    def over_force(self, force: np.ndarray) -> str | None:
+        """A message when a component is over its limit now, or will be after one more period
+        growing as it grew in the last one."""
+        predicted = force if self.prev_force is None else 2.0 * force - self.prev_force
+        for i in range(6):
+            if abs(force[i]) > self.limit[i] or abs(predicted[i]) > self.limit[i]:
+                unit = "N" if i < 3 else "N·m"
+                name = ("fx", "fy", "fz", "mx", "my", "mz")[i]
+                limit = self.limit[i]
+                return f"over-force: {name} = {force[i]:.2f} {unit} reaching the limit {limit:.2f} {unit}"
+        return None
+
+    def command_joints(self, q: np.ndarray, qd: np.ndarray) -> None:
+        self.q_set = np.array(q, dtype=float)
+        self.backend.command_joints(self.q_set, qd)
+
+    def _halt_arm(self, name: str, status: str) -> None:
+        """hold() and step until the arm is still (trace rows included, not counted as steps)."""
+        self.backend.hold()
+        waited = 0.0
+        while waited < STOP_MAX:
+            sample = self.sample(self.motion.sample_prox or self.trace_sensors)
+            if np.max(np.abs(sample.qd)) < STILL_QD:
+                break
+            self.write_row(sample, name, status)
+            self.backend.step(self.period_s)
+            waited += self.period_s
+        self.q_set = self.backend.joint_positions().copy()
+        self.backend.command_joints(self.q_set, np.zeros(6))
+        self.prev_force = None
+
+    def safety_stop(self, status: Status, message: str) -> Status:
+        """Stop the arm; raise SafetyStop unless Tolerate(TRUE)."""
+        self._halt_arm(self.motion.name, status.name)
+        self.last_status = status
+        self.flush()
+        if not self.tolerating:
+            raise SafetyStop(f"{status.name}: {message}", status.name)
+        return status
+
+    def refuse(self, status: Status, message: str) -> Status:
+        """A motion refused before moving (OutOfReach, JointLimit)."""
+        self.last_status = status
+        if not self.tolerating:
+            self.flush()
+            raise SafetyStop(f"{status.name}: {message}", status.name)
+        return status
+
+    def solve_ik(self, flange_mm: np.ndarray, q_near: np.ndarray) -> np.ndarray | None:
+        result = kinematics.solve(frames.to_si(flange_mm), q_near, self.lower, self.upper)
+        if result.q is None:
+            self.refused_status = Status[result.status]
+            self.refused_message = result.message
+        return result.q
+
+    def run_motion(self, name: str, frame: np.ndarray, sample_prox: bool, body) -> Status:
+        """Run one motion; its Status becomes Status()."""
+        self.motion = self.context(name, frame, sample_prox)
+        self.prev_force = None
+        status = body()
+        self.mark_status(status)
+        self.last_status = status
+        self.motion = self.context("Idle", self.tool_mm, False)
+        return status
+
+    def flush(self) -> None:
+        if self.trace is not None:
+            self.trace.flush()
+
+    def mark_status(self, status: Status) -> None:
+        if self.trace is not None:
+            self.trace.mark_status(status.name)
+
+    def close(self) -> None:
+        """Flush and close the trace; the arm stays where it is, held."""
+        if self.trace is not None:
+            self.trace.close()
+
+    # ================================================================ Robot: motions
+
+    def speed(self, v: float) -> None:
+        if not v > 0.0:
+            raise RuntimeFault(f"Speed must be positive, not {v}")
+        self.speed_mm_s = float(v)
+
+    def _joint_motion_to(self, name: str, q_goal: np.ndarray | None) -> Status:
+        if q_goal is None:
+            return self.refuse(self.refused_status, self.refused_message)
+        return self.run_motion(name, self.tool_mm, False, lambda: motions.joint_motion(self, q_goal, name))
+
+    def move(self, f: np.ndarray) -> Status:
+        return self._joint_motion_to("Move", motions.joint_goal_for_tool(self, f))
+
+    def movej(self, *q_deg: float) -> Status:
+        q = np.radians(np.array(q_deg, dtype=float))
+        if np.any(q < self.lower - 1e-9) or np.any(q > self.upper + 1e-9):
+            bad = int(np.argmax((q < self.lower - 1e-9) | (q > self.upper + 1e-9)))
+            lo, hi = math.degrees(self.lower[bad]), math.degrees(self.upper[bad])
+            return self.refuse(
+                Status.JointLimit, f"joint {bad + 1} = {q_deg[bad]:.2f} is outside {lo:.0f} .. {hi:.0f}"
+            )
+        return self._joint_motion_to("MoveJ", q)
+
+    def ready(self) -> Status:
+        return self._joint_motion_to("Ready", kinematics.QR.copy())
+
+    def appro(self, f: np.ndarray, d: float) -> Status:
+        return self._joint_motion_to("Appro", motions.joint_goal_for_tool(self, f @ frames.trans(0, 0, -d)))
+
+    def moves(self, f: np.ndarray, name: str = "MoveS") -> Status:
+        plan = motions.plan_line(self, np.array(f, dtype=float))
+        if plan is None:
+            return self.refuse(self.refused_status, self.refused_message)
+        return self.run_motion(name, self.tool_mm, False, lambda: motions.line_motion(self, plan, name))
+
+    def depart(self, d: float) -> Status:
+        """Back off d mm along the tool's −Z, in a straight line."""
+        return self.moves(self.here() @ frames.trans(0, 0, -d), "Depart")
+
+    def delay(self, t: float) -> Status:
+        if t < 0.0:
+            raise RuntimeFault(f"Delay needs a time >= 0, not {t}")
+        return self.run_motion("Delay", self.tool_mm, False, lambda: motions.delay(self, t))
+
+    def here(self) -> np.ndarray:
+        return frames.from_si(self.backend.flange_pose()) @ self.tool_mm
+
+    def joint(self, i: int) -> float:
+        if not 1 <= i <= 6:
+            raise RuntimeFault(f"Joint needs 1..6, not {i}")
+        return math.degrees(float(self.backend.joint_positions()[i - 1]))
+
+    def tool(self, t: np.ndarray) -> None:
+        self.tool_mm = np.array(t, dtype=float)
+
+    # ================================================================ Robot: compliance
+
+    def force_ref(self, f: np.ndarray) -> None:
+        self.force_ref_mm = np.array(f, dtype=float)
+        self.force_cms = self.wrench_to(self.force_ref_mm)
+
+    def prox_def(self, f: np.ndarray) -> None:
+        self.prox_ref_mm = np.array(f, dtype=float)
+
+    def set_gain(self, g: Gain) -> None:
+        self.gain = g
+
+    def default_gain(self) -> None:
+        self.gain = None
+
+    def set_correction(self, c: Correction) -> None:
+        self.correction = c
+
+    def default_correction(self) -> None:
+        self.correction = None
+
+    def compmove(
+        self, sensor: Sensor, ref: np.ndarray, target: np.ndarray, setpoint: Force | Distances, end: EndCond
+    ) -> Status:
+        if sensor == Sensor.ForceSensor and not isinstance(setpoint, Force):
+            raise RuntimeFault("CompMove with ForceSensor needs a FORCE setpoint")
+        if sensor == Sensor.ProxSensor and not isinstance(setpoint, Distances):
+            raise RuntimeFault("CompMove with ProxSensor needs a DISTANCES setpoint")
+        move = compmove.CompMove(self, sensor, np.array(ref, float), np.array(target, float), setpoint, end)
+        refused = move.check_reach()
+        if refused is not None:
+            return self.refuse(*refused)
+        prox = sensor == Sensor.ProxSensor or move.needs_prox()
+        return self.run_motion("CompMove", move.ref, prox, move.run)
+
+    def status(self) -> Status:
+        return self.last_status
+
+    def tolerate(self, on: bool) -> None:
+        self.tolerating = bool(on)
+
+    def force_limit(self, f: Force) -> None:
+        values = f.array()
+        self.limit = np.where(np.isnan(values), np.array(RATED_LIMIT), np.abs(values))
+
+    # ================================================================ Sensors
+
+    def read_force(self) -> Force:
+        s = self.sample(False)
+        return Force(tuple(float(v) for v in self.force_cms @ s.wrench))
+
+    def read_prox(self) -> Distances:
+        d = self.prox_reader.distances(self.backend.read_ir())
+        return Distances(tuple(float(v) for v in d))
+
+    def ultrasound(self) -> float:
+        u = self.backend.read_ultrasound()
+        return NO_ECHO if u is None else u * 1000.0
+
+    def tare(self) -> None:
+        raw = np.mean([self.backend.read_force() for _ in range(TARE_SAMPLES)], axis=0)
+        self.force_reader.tare(raw, self.backend.flange_pose())
+
+    def surface(self, name: str) -> None:
+        known = self.backend.ir_materials()
+        if name not in known:
+            raise RuntimeFault(f"unknown surface '{name}'; known: {', '.join(known)}")
+        self.prox_reader.set_surface(name)
+
+    # ================================================================ World
+
+    def objects(self) -> dict[str, np.ndarray]:
+        out = {name: frames.from_si(f) for name, f in self.backend.objects().items()}
+        out.update(self.user_objects)
+        return out
+
+    def obj(self, name: str) -> np.ndarray:
+        known = self.objects()
+        if name not in known:
+            raise RuntimeFault(f"unknown object '{name}'; known: {', '.join(sorted(known))}")
+        return known[name].copy()
+
+    def def_object(self, name: str, f: np.ndarray) -> None:
+        self.user_objects[name] = np.array(f, dtype=float)
+
+    def equip(self, name: str) -> None:
+        known = self.backend.tools()
+        if name not in known:
+            raise RuntimeFault(f"unknown tool '{name}'; known: {', '.join(sorted(known))}")
+        self.force_reader.equip(self.backend.equip(name))
+
+    def peg_tip(self) -> np.ndarray:
+        return frames.from_si(self.backend.equipped().tip)
+
+    def tool_ref(self) -> np.ndarray:
+        return frames.from_si(self.backend.gripper_frame())
+
+
+__all__ = ["Robot", "Sample", "IR_SENSORS"]

@@ -1,0 +1,72 @@
+"""What the runtime makes of the raw sensor readings: the force sensor's gravity
+compensation and tare, and the IR readings turned into distances through a
+surface's calibration curve.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from april_lang.runtime import frames
+from april_lang.runtime.values import NO_ECHO
+from sim.backend import RobotBackend, ToolInfo
+
+GRAVITY = np.array([0.0, 0.0, -9.81])
+
+
+def load_wrench(tool: ToolInfo, sensor_rot_world: np.ndarray) -> np.ndarray:
+    """What the tool's weight adds to the reading, in the sensor frame (N, N·m).
+
+    The reading is the force the tool applies to its environment; hanging still, the
+    sensor holds the tool up, i.e. (under that sign convention) the tool 'applies'
+    −m·g through the sensor: a force of m·9.81 N upward in the world."""
+    f = -tool.mass * (sensor_rot_world.T @ GRAVITY)
+    return np.concatenate([f, frames.cross(tool.com, f)])
+
+
+class ForceReader:
+    """The wrist sensor with the equipped tool's load removed and a tare bias."""
+
+    def __init__(self, backend: RobotBackend):
+        self.backend = backend
+        self.sensor_in_flange = backend.sensor_frame()
+        self.tool = backend.equipped()
+        self.bias = np.zeros(6)
+
+    def sensor_rotation(self, flange: np.ndarray) -> np.ndarray:
+        return flange[:3, :3] @ self.sensor_in_flange[:3, :3]
+
+    def compensated(self, raw: np.ndarray, flange: np.ndarray) -> np.ndarray:
+        """Sensor-frame wrench without the tool's weight and the tare bias."""
+        return raw - load_wrench(self.tool, self.sensor_rotation(flange)) - self.bias
+
+    def tare(self, raw: np.ndarray, flange: np.ndarray) -> None:
+        self.bias = np.zeros(6)
+        self.bias = self.compensated(raw, flange)
+
+    def equip(self, tool: ToolInfo) -> None:
+        self.tool = tool
+
+
+class ProxReader:
+    """IR readings -> distances (mm) through the calibration of the surface in force."""
+
+    def __init__(self, backend: RobotBackend):
+        self.backend = backend
+        self.max_range_mm = backend.ir_max_range() * 1000.0
+        self.surface = ""
+        self.readings = np.zeros(1)
+        self.distances_mm = np.zeros(1)
+        self.set_surface(backend.ir_materials()[0])
+
+    def set_surface(self, material: str) -> None:
+        readings, distances = self.backend.ir_calibration(material)
+        order = np.argsort(readings)
+        self.surface = material
+        self.readings = np.asarray(readings, float)[order]
+        self.distances_mm = np.asarray(distances, float)[order] * 1000.0
+
+    def distances(self, raw: np.ndarray) -> np.ndarray:
+        """Six distances in mm; NO_ECHO where nothing reflects (below the curve's range)."""
+        d = np.interp(raw, self.readings, self.distances_mm)
+        return np.where((raw <= 0.0) | (raw < self.readings[0]), NO_ECHO, d)

@@ -1,0 +1,109 @@
+"""The pre-pass of the front end: blank out comments and pragmas before lexing.
+
+Modula-2 comments nest -- ``(* a (* b *) c *)`` is one comment -- so no regular
+expression (and so no lark terminal) can match them.  This pass replaces every
+comment and every gm2 pragma ``<* ... *>`` by spaces, keeping the newlines, so
+that the lexer sees the same line and column for every token as the source has.
+It skips string literals, which may contain ``(*``, and reports the two lexical
+errors that would otherwise derail the parser: an unclosed comment (at its
+opening) and an unterminated string (at its quote; a string cannot span lines).
+"""
+
+from __future__ import annotations
+
+import re
+from dataclasses import dataclass, field
+
+from april_lang.ast import Pos
+from april_lang.errors import Diagnostic
+
+# What starts a comment, a pragma or a string outside comments.
+_OPENERS = re.compile(r"""\(\*|<\*|['"]""")
+# Inside a comment only its own delimiters count (quotes do not).
+_COMMENT_DELIMITERS = re.compile(r"\(\*|\*\)")
+_NOT_NEWLINE = re.compile(r"[^\n]")
+
+
+@dataclass
+class Cleaned:
+    """The source with comments blanked, and the lexical errors found on the way."""
+
+    text: str
+    errors: list[Diagnostic] = field(default_factory=list)
+    # The first error is that the input ended inside a comment, pragma or string:
+    # more input could complete it (the REPL shows a continuation prompt).
+    incomplete: bool = False
+
+
+def position(text: str, offset: int) -> Pos:
+    """The 1-based line and column of a character offset in text."""
+    line = text.count("\n", 0, offset) + 1
+    col = offset - text.rfind("\n", 0, offset)
+    return Pos(line, col)
+
+
+def blank_comments(source: str) -> Cleaned:
+    pieces: list[str] = []
+    result = Cleaned("")
+    done = 0  # source[:done] is in pieces
+    while (opener := _OPENERS.search(source, done)) is not None:
+        start = opener.start()
+        pieces.append(source[done:start])
+        if opener.group() in "'\"":
+            end = _string_end(source, start)
+            if end is None:
+                end = _line_end(source, start)
+                _report(result, source, start, "unterminated string", at_end=not source[end:].strip())
+                pieces.append(_blank(source[start:end]))
+            else:
+                pieces.append(source[start:end])
+        else:
+            if opener.group() == "(*":
+                end = _comment_end(source, start)
+                unclosed = "unclosed comment"
+            else:
+                close = source.find("*>", start + 2)
+                end = None if close < 0 else close + 2
+                unclosed = "unclosed pragma '<*'"
+            if end is None:
+                _report(result, source, start, unclosed, at_end=True)
+                end = len(source)
+            pieces.append(_blank(source[start:end]))
+        done = end
+    pieces.append(source[done:])
+    result.text = "".join(pieces)
+    return result
+
+
+def _string_end(source: str, quote_at: int) -> int | None:
+    """The offset after the closing quote, or None when the line ends first."""
+    close = source.find(source[quote_at], quote_at + 1)
+    newline = source.find("\n", quote_at + 1)
+    if close < 0 or 0 <= newline < close:
+        return None
+    return close + 1
+
+
+def _line_end(source: str, offset: int) -> int:
+    newline = source.find("\n", offset)
+    return len(source) if newline < 0 else newline
+
+
+def _comment_end(source: str, start: int) -> int | None:
+    """The offset after the ``*)`` that closes the comment opened at start."""
+    depth = 0
+    for delimiter in _COMMENT_DELIMITERS.finditer(source, start):
+        depth += 1 if delimiter.group() == "(*" else -1
+        if depth == 0:
+            return delimiter.end()
+    return None
+
+
+def _blank(text: str) -> str:
+    return _NOT_NEWLINE.sub(" ", text)
+
+
+def _report(result: Cleaned, source: str, offset: int, message: str, at_end: bool) -> None:
+    if not result.errors:
+        result.incomplete = at_end
+    result.errors.append(Diagnostic(position(source, offset), message))

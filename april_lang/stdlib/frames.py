@@ -1,0 +1,67 @@
+"""Frames: the FRAME type and its arithmetic (SPEC §3), in mm and degrees.
+
+A FRAME value is a 4×4 numpy array that no procedure changes in place, so APRIL
+assignment (which copies the reference) has copy semantics.
+"""
+
+from __future__ import annotations
+
+from april_lang.runtime import frames as F
+from april_lang.stdlib.native import NativeContext, NativeModule, Ref
+
+INTERFACE = """
+DEFINITION MODULE Frames;
+  TYPE FRAME;  (* a right-handed homogeneous transformation, mm and degrees *)
+  PROCEDURE Trans(x, y, z, rx, ry, rz: REAL): FRAME;
+  PROCEDURE Null(): FRAME;
+  PROCEDURE Compose(a, b: FRAME): FRAME;
+  PROCEDURE Inverse(a: FRAME): FRAME;
+  PROCEDURE RotX(deg: REAL): FRAME;
+  PROCEDURE RotY(deg: REAL): FRAME;
+  PROCEDURE RotZ(deg: REAL): FRAME;
+  PROCEDURE Shift(f: FRAME; dx, dy, dz: REAL): FRAME;
+  PROCEDURE PosX(f: FRAME): REAL;
+  PROCEDURE PosY(f: FRAME): REAL;
+  PROCEDURE PosZ(f: FRAME): REAL;
+  PROCEDURE Decompose(f: FRAME; VAR x, y, z, rx, ry, rz: REAL);
+  PROCEDURE Distance(a, b: FRAME): REAL;
+  PROCEDURE WriteFrame(f: FRAME);
+END Frames.
+"""
+
+
+def two_decimals(v: float) -> str:
+    """'%.2f' without a '-0.00' for values that round to zero."""
+    r = round(v, 2)
+    return f"{(r if r != 0 else 0.0):.2f}"
+
+
+def decompose(_ctx: NativeContext, f, *refs: Ref) -> None:
+    for ref, value in zip(refs, F.decompose(f), strict=True):
+        ref.set(value)
+
+
+def write_frame(ctx: NativeContext, f) -> None:
+    ctx.write(" ".join(two_decimals(v) for v in F.decompose(f)))
+
+
+MODULE = NativeModule(
+    name="Frames",
+    interface=INTERFACE,
+    procs={
+        "Trans": lambda _c, x, y, z, rx, ry, rz: F.trans(x, y, z, rx, ry, rz),
+        "Null": lambda _c: F.null(),
+        "Compose": lambda _c, a, b: F.compose(a, b),
+        "Inverse": lambda _c, a: F.inverse(a),
+        "RotX": lambda _c, d: F.trans(0, 0, 0, d, 0, 0),
+        "RotY": lambda _c, d: F.trans(0, 0, 0, 0, d, 0),
+        "RotZ": lambda _c, d: F.trans(0, 0, 0, 0, 0, d),
+        "Shift": lambda _c, f, dx, dy, dz: F.shift(f, dx, dy, dz),
+        "PosX": lambda _c, f: float(f[0, 3]),
+        "PosY": lambda _c, f: float(f[1, 3]),
+        "PosZ": lambda _c, f: float(f[2, 3]),
+        "Decompose": decompose,
+        "Distance": lambda _c, a, b: F.distance(a, b),
+        "WriteFrame": write_frame,
+    },
+)

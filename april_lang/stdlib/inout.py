@@ -1,0 +1,169 @@
+"""InOut: PIM's terminal input and output, printing exactly what gm2's PIM InOut prints."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from april_lang.stdlib.native import NativeContext, NativeModule, Ref
+
+INTERFACE = """
+DEFINITION MODULE InOut;
+CONST EOL = 12C;
+VAR Done: BOOLEAN;
+    termCH: CHAR;
+PROCEDURE Read(VAR ch: CHAR);
+PROCEDURE ReadString(VAR s: ARRAY OF CHAR);
+PROCEDURE ReadInt(VAR x: INTEGER);
+PROCEDURE ReadCard(VAR x: CARDINAL);
+PROCEDURE Write(ch: CHAR);
+PROCEDURE WriteLn;
+PROCEDURE WriteString(s: ARRAY OF CHAR);
+PROCEDURE WriteInt(x: INTEGER; n: CARDINAL);
+PROCEDURE WriteCard(x, n: CARDINAL);
+PROCEDURE WriteOct(x, n: CARDINAL);
+PROCEDURE WriteHex(x, n: CARDINAL);
+END InOut.
+"""
+
+
+class Input:
+    """Standard input as a stream of characters, read a line at a time from the context."""
+
+    def __init__(self, ctx: NativeContext):
+        self.ctx = ctx
+        self.buffer = ""
+        self.at = 0
+        self.eof = False
+
+    def read(self) -> str | None:
+        while self.at >= len(self.buffer):
+            if self.eof:
+                return None
+            line = self.ctx.read_line()
+            if line is None:
+                self.eof = True
+                return None
+            self.buffer, self.at = line, 0
+        ch = self.buffer[self.at]
+        self.at += 1
+        return ch
+
+
+def state(ctx: NativeContext) -> dict[str, Any]:
+    st = ctx.state.get("InOut")
+    if st is None:
+        st = {"Done": True, "termCH": "\0", "input": Input(ctx)}
+        ctx.state["InOut"] = st
+    return st
+
+
+def read_char(ctx: NativeContext) -> str:
+    st = state(ctx)
+    ch = st["input"].read()
+    if ch is None:
+        st["Done"] = False
+        return "\0"
+    st["Done"] = True
+    return ch
+
+
+def read_token(ctx: NativeContext) -> str:
+    """gm2's ReadS: skip characters <= ' ', then collect characters > ' '."""
+    ch = read_char(ctx)
+    while ch <= " " and state(ctx)["Done"]:
+        ch = read_char(ctx)
+    text = ""
+    while ch > " ":
+        text += ch
+        ch = read_char(ctx)
+    return text
+
+
+def Read(ctx: NativeContext, ch: Ref) -> None:
+    ch.set(read_char(ctx))
+
+
+def ReadString(ctx: NativeContext, s: Ref) -> None:
+    st = state(ctx)
+    text = read_token(ctx)
+    capacity = len(s.a) if hasattr(s, "a") else 1 << 30
+    st["termCH"] = " "
+    if len(text) > capacity:
+        s.set(text[:capacity])
+        st["Done"] = False
+    else:
+        s.set(text)
+        st["Done"] = bool(text)
+
+
+def parse_whole(text: str, signed: bool) -> int | None:
+    body = text[1:] if text[:1] in ("+", "-") and (signed or text[0] == "+") else text
+    digits = ""
+    for c in body:
+        if not c.isdigit():
+            break
+        digits += c
+    if not text or not (text[0] in "+-0123456789") or (text[0] == "-" and not signed):
+        return None
+    value = int(digits) if digits else 0
+    return -value if text[0] == "-" else value
+
+
+def ReadInt(ctx: NativeContext, x: Ref) -> None:
+    value = parse_whole(read_token(ctx), True)
+    st = state(ctx)
+    if value is None:
+        st["Done"] = False
+        return
+    x.set(((value + 2**31) % 2**32) - 2**31)
+    st["Done"] = True
+
+
+def ReadCard(ctx: NativeContext, x: Ref) -> None:
+    value = parse_whole(read_token(ctx), False)
+    st = state(ctx)
+    if value is None:
+        st["Done"] = False
+        return
+    x.set(value % 2**32)
+    st["Done"] = True
+
+
+def Write(ctx: NativeContext, ch: str) -> None:
+    ctx.write(ch)
+
+
+def WriteLn(ctx: NativeContext) -> None:
+    ctx.write("\n")
+
+
+def WriteString(ctx: NativeContext, s: str) -> None:
+    ctx.write(s)
+
+
+def WriteInt(ctx: NativeContext, x: int, n: int) -> None:
+    ctx.write(str(x).rjust(n))
+
+
+def WriteCard(ctx: NativeContext, x: int, n: int) -> None:
+    ctx.write(str(x).rjust(n))
+
+
+def WriteOct(ctx: NativeContext, x: int, n: int) -> None:
+    ctx.write(format(x, "o").rjust(n))
+
+
+def WriteHex(ctx: NativeContext, x: int, n: int) -> None:
+    ctx.write(format(x, "x").rjust(n))
+
+
+MODULE = NativeModule(
+    name="InOut",
+    interface=INTERFACE,
+    procs={
+        name: globals()[name]
+        for name in ("Read", "ReadString", "ReadInt", "ReadCard", "Write", "WriteLn", "WriteString", "WriteInt",
+                     "WriteCard", "WriteOct", "WriteHex")
+    },
+    variables={"Done": lambda ctx: state(ctx)["Done"], "termCH": lambda ctx: ord(state(ctx)["termCH"])},
+)

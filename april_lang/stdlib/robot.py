@@ -1,0 +1,149 @@
+"""Robot: motions, compliance frames, setpoints, gains, end conditions (SPEC §3).
+
+Each procedure is a thin wrapper over april_lang.runtime.robot.Robot, the
+runtime object of the session (made on first use: plain programs never start a
+simulator). Enumerations arrive as ordinals; the runtime's values (Force,
+Gain, ...) are immutable, so APRIL assignment copies them.
+"""
+
+from __future__ import annotations
+
+from april_lang.runtime import values as V
+from april_lang.stdlib.native import ArgInfo, NativeContext, NativeModule, Ref
+
+INTERFACE = """
+DEFINITION MODULE Robot;
+  FROM Frames IMPORT FRAME;
+  TYPE
+    AXIS = (X, Y, Z, RX, RY, RZ);
+    AXES = SET OF AXIS;
+    IR = (RF, LF, RC, LC, RE, LE);
+    STATUS = (Ok, EndReached, EndForce, EndDistance, EndTime,
+              OverForce, ContactLost, OutOfReach, JointLimit);
+    SENSOR;      (* ForceSensor, ProxSensor *)
+    FORCE;       (* a force/torque setpoint, N and N.m *)
+    DISTANCES;   (* a distance per IR sensor, mm *)
+    GAIN;        (* K, (mm/s)/N and (deg/s)/N.m *)
+    CORRECTION;  (* C, (mm/s)/mm and (deg/s)/mm *)
+    ENDCOND;     (* when a CompMove ends *)
+    SETPOINT;    (* FORCE or DISTANCES *)
+
+  PROCEDURE Speed(v: REAL);
+  PROCEDURE Move(f: FRAME);
+  PROCEDURE MoveS(f: FRAME);
+  PROCEDURE MoveJ(q1, q2, q3, q4, q5, q6: REAL);
+  PROCEDURE Ready();
+  PROCEDURE Appro(f: FRAME; d: REAL);
+  PROCEDURE Depart(d: REAL);
+  PROCEDURE Here(): FRAME;
+  PROCEDURE Joint(i: INTEGER): REAL;
+  PROCEDURE Tool(t: FRAME);
+  PROCEDURE Delay(t: REAL);
+
+  PROCEDURE IsUnd(x: REAL): BOOLEAN;
+  PROCEDURE ForceRef(f: FRAME);
+  PROCEDURE ProxDef(f: FRAME);
+  PROCEDURE ForceDef(fx, fy, fz, mx, my, mz: REAL): FORCE;
+  PROCEDURE DistanceDef(dRF, dLF, dRC, dLC, dRE, dLE: REAL): DISTANCES;
+  PROCEDURE GainDef(k1, k2, k3, k4, k5, k6: REAL): GAIN;
+  PROCEDURE SetGain(VAR g: GAIN; row, col: AXIS; k: REAL);
+  PROCEDURE Gain(g: GAIN);
+  PROCEDURE DefaultGain();
+  PROCEDURE CorrDef(): CORRECTION;
+  PROCEDURE SetCorr(VAR c: CORRECTION; row: AXIS; s: IR; v: REAL);
+  PROCEDURE Correction(c: CORRECTION);
+  PROCEDURE DefaultCorrection();
+
+  PROCEDURE Reached(a: AXIS): ENDCOND;
+  PROCEDURE ForceAbove(a: AXIS; f: REAL): ENDCOND;
+  PROCEDURE DistBelow(s: IR; d: REAL): ENDCOND;
+  PROCEDURE After(t: REAL): ENDCOND;
+  PROCEDURE Either(c1, c2: ENDCOND): ENDCOND;
+  PROCEDURE CompMove(s: SENSOR; ref: FRAME; target: FRAME; setpoint: SETPOINT; end: ENDCOND);
+  PROCEDURE Status(): STATUS;
+  PROCEDURE Tolerate(on: BOOLEAN);
+  PROCEDURE ForceLimit(f: FORCE);
+END Robot.
+"""
+
+SENSOR_NAMES = {int(V.Sensor.ForceSensor): "ForceSensor", int(V.Sensor.ProxSensor): "ProxSensor"}
+SETPOINT_OF_SENSOR = {int(V.Sensor.ForceSensor): "FORCE", int(V.Sensor.ProxSensor): "DISTANCES"}
+
+
+def robot(ctx: NativeContext):
+    """The session's runtime Robot, told which source line is running (for the trace)."""
+    r = ctx.robot
+    r.source_line = ctx.line
+    return r
+
+
+def check_compmove(args: list[ArgInfo]) -> list[tuple[int, str]]:
+    """The setpoint must match the sensor: FORCE for ForceSensor, DISTANCES for ProxSensor."""
+    sensor, setpoint = args[0], args[3]
+    if not sensor.is_const or sensor.const_value not in SETPOINT_OF_SENSOR:
+        return []
+    wanted = SETPOINT_OF_SENSOR[sensor.const_value]
+    if setpoint.type_name != wanted:
+        name = SENSOR_NAMES[sensor.const_value]
+        return [(3, f"CompMove with {name} needs a {wanted} setpoint, not {setpoint.type_name}")]
+    return []
+
+
+def set_gain(_ctx: NativeContext, g: Ref, row: int, col: int, k: float) -> None:
+    g.set(g.get().with_entry(row, col, k))
+
+
+def set_corr(_ctx: NativeContext, c: Ref, row: int, s: int, v: float) -> None:
+    c.set(c.get().with_entry(row, s, v))
+
+
+def compmove(ctx: NativeContext, s: int, ref, target, setpoint, end) -> None:
+    robot(ctx).compmove(V.Sensor(s), ref, target, setpoint, end)
+
+
+MODULE = NativeModule(
+    name="Robot",
+    interface=INTERFACE,
+    procs={
+        "Speed": lambda c, v: robot(c).speed(v),
+        "Move": lambda c, f: robot(c).move(f),
+        "MoveS": lambda c, f: robot(c).moves(f),
+        "MoveJ": lambda c, *q: robot(c).movej(*q),
+        "Ready": lambda c: robot(c).ready(),
+        "Appro": lambda c, f, d: robot(c).appro(f, d),
+        "Depart": lambda c, d: robot(c).depart(d),
+        "Here": lambda c: robot(c).here(),
+        "Joint": lambda c, i: robot(c).joint(i),
+        "Tool": lambda c, t: robot(c).tool(t),
+        "Delay": lambda c, t: robot(c).delay(t),
+        "IsUnd": lambda _c, x: V.is_und(x),
+        "ForceRef": lambda c, f: robot(c).force_ref(f),
+        "ProxDef": lambda c, f: robot(c).prox_def(f),
+        "ForceDef": lambda _c, *f: V.Force(tuple(float(v) for v in f)),
+        "DistanceDef": lambda _c, *d: V.Distances(tuple(float(v) for v in d)),
+        "GainDef": lambda _c, *k: V.Gain.diagonal(k),
+        "SetGain": set_gain,
+        "Gain": lambda c, g: robot(c).set_gain(g),
+        "DefaultGain": lambda c: robot(c).default_gain(),
+        "CorrDef": lambda _c: V.Correction.zero(),
+        "SetCorr": set_corr,
+        "Correction": lambda c, x: robot(c).set_correction(x),
+        "DefaultCorrection": lambda c: robot(c).default_correction(),
+        "Reached": lambda _c, a: V.Reached(a),
+        "ForceAbove": lambda _c, a, f: V.ForceAbove(a, f),
+        "DistBelow": lambda _c, s, d: V.DistBelow(s, d),
+        "After": lambda _c, t: V.After(t),
+        "Either": lambda _c, a, b: V.Either(a, b),
+        "CompMove": compmove,
+        "Status": lambda c: int(robot(c).status()),
+        "Tolerate": lambda c, on: robot(c).tolerate(on),
+        "ForceLimit": lambda c, f: robot(c).force_limit(f),
+    },
+    constants={
+        "ForceSensor": (int(V.Sensor.ForceSensor), "SENSOR"),
+        "ProxSensor": (int(V.Sensor.ProxSensor), "SENSOR"),
+        "Und": (V.UND, "REAL"),
+    },
+    unions={"SETPOINT": ("FORCE", "DISTANCES")},
+    checks={"CompMove": check_compmove},
+)

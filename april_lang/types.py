@@ -1,0 +1,223 @@
+"""Types of APRIL programs as the checker and compiler see them (Oberon ORB style).
+
+Each type is an object; named types are the same object wherever the name is used,
+so type identity is object identity (Modula-2's name equivalence).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+INT_MIN, INT_MAX = -(2**31), 2**31 - 1
+CARD_MAX = 2**32 - 1
+
+
+@dataclass(eq=False)
+class Type:
+    name: str = ""
+
+    def __str__(self) -> str:
+        return self.name or self.describe()
+
+    def describe(self) -> str:
+        return self.name
+
+
+@dataclass(eq=False)
+class Basic(Type):
+    """INTEGER CARDINAL REAL LONGREAL BOOLEAN CHAR BITSET, and the constant kinds."""
+
+    kind: str = ""  # "int", "card", "real", "bool", "char", "zz", "rr", "nil", "proc0"
+
+
+@dataclass(eq=False)
+class Enum(Type):
+    values: list[str] = field(default_factory=list)
+
+    def describe(self) -> str:
+        return "(" + ", ".join(self.values) + ")"
+
+
+@dataclass(eq=False)
+class Subrange(Type):
+    base: Type | None = None
+    lo: int = 0
+    hi: int = 0
+
+    def describe(self) -> str:
+        return f"[{self.lo}..{self.hi}]"
+
+
+@dataclass(eq=False)
+class Array(Type):
+    index: Type | None = None  # an ordinal type (subrange, enum, CHAR, BOOLEAN)
+    elem: Type | None = None
+    lo: int = 0
+    length: int = 0
+
+    def describe(self) -> str:
+        return f"ARRAY [{self.lo}..{self.lo + self.length - 1}] OF {self.elem}"
+
+
+@dataclass(eq=False)
+class OpenArray(Type):
+    elem: Type | None = None
+
+    def describe(self) -> str:
+        return f"ARRAY OF {self.elem}"
+
+
+@dataclass(eq=False)
+class RecordField:
+    name: str
+    type: Type
+    index: int
+
+
+@dataclass(eq=False)
+class Record(Type):
+    fields: dict[str, RecordField] = field(default_factory=dict)
+
+    def describe(self) -> str:
+        return "RECORD"
+
+
+@dataclass(eq=False)
+class SetType(Type):
+    base: Type | None = None
+    lo: int = 0
+    hi: int = 31
+
+    def describe(self) -> str:
+        return f"SET OF {self.base}"
+
+
+@dataclass(eq=False)
+class Pointer(Type):
+    target: Type | None = None
+
+    def describe(self) -> str:
+        return f"POINTER TO {self.target}"
+
+
+@dataclass
+class Param:
+    is_var: bool
+    type: Type
+
+
+@dataclass(eq=False)
+class ProcType(Type):
+    params: list[Param] = field(default_factory=list)
+    result: Type | None = None
+
+    def describe(self) -> str:
+        ps = ", ".join(("VAR " if p.is_var else "") + str(p.type) for p in self.params)
+        res = f": {self.result}" if self.result else ""
+        return f"PROCEDURE ({ps}){res}"
+
+
+@dataclass(eq=False)
+class Opaque(Type):
+    """An opaque type of a native module (FRAME, FORCE, ...)."""
+
+    module: str = ""
+    members: tuple[str, ...] = ()  # for a union type: the member type names
+
+
+@dataclass(eq=False)
+class StringType(Type):
+    """The type of a string constant of the given length (a 1-char string is also a CHAR)."""
+
+    length: int = 0
+
+    def describe(self) -> str:
+        return f"string of length {self.length}"
+
+
+INTEGER = Basic("INTEGER", "int")
+CARDINAL = Basic("CARDINAL", "card")
+REAL = Basic("REAL", "real")
+LONGREAL = Basic("LONGREAL", "real")
+BOOLEAN = Enum("BOOLEAN", ["FALSE", "TRUE"])
+CHAR = Basic("CHAR", "char")
+BITSET = SetType("BITSET", None, 0, 31)
+ZZ = Basic("integer constant", "zz")  # untyped integer constants: compatible with INTEGER and CARDINAL
+RR = Basic("real constant", "rr")
+NILTYPE = Basic("NIL", "nil")
+PROC = ProcType("PROC")
+WORD = Basic("WORD", "word")  # accepted for ADDRESS-free TSIZE/SIZE results only
+LONGINT = Basic("LONGINT", "int")
+
+
+def base_of(t: Type) -> Type:
+    """The host type of a subrange; other types are their own base."""
+    while isinstance(t, Subrange):
+        t = t.base
+    return t
+
+
+def is_integer(t: Type) -> bool:
+    b = base_of(t)
+    return isinstance(b, Basic) and b.kind in ("int", "card", "zz")
+
+
+def is_real(t: Type) -> bool:
+    b = base_of(t)
+    return isinstance(b, Basic) and b.kind in ("real", "rr")
+
+
+def is_ordinal(t: Type) -> bool:
+    b = base_of(t)
+    return is_integer(b) or b is CHAR or isinstance(b, Enum)
+
+
+def is_char(t: Type) -> bool:
+    return base_of(t) is CHAR or (isinstance(t, StringType) and t.length == 1)
+
+
+def is_set(t: Type) -> bool:
+    return isinstance(t, SetType)
+
+
+def is_aggregate(t: Type) -> bool:
+    """Values held in a Python list (copied on assignment)."""
+    return isinstance(t, Array | Record | OpenArray)
+
+
+def ordinal_range(t: Type) -> tuple[int, int]:
+    if isinstance(t, Subrange):
+        return t.lo, t.hi
+    b = base_of(t)
+    if isinstance(b, Enum):
+        return 0, len(b.values) - 1
+    if b is CHAR:
+        return 0, 255
+    if b is CARDINAL:
+        return 0, CARD_MAX
+    return INT_MIN, INT_MAX
+
+
+def char_array_length(t: Type) -> int | None:
+    if isinstance(t, Array) and base_of(t.elem) is CHAR:
+        return t.length
+    return None
+
+
+def zero_value(t: Type) -> Any:
+    """The initial value of a variable of type t (as a Python value; aggregates are fresh lists)."""
+    b = base_of(t)
+    if isinstance(b, Basic):
+        if b.kind == "real":
+            return 0.0
+        return 0
+    if b is BOOLEAN:
+        return False
+    if isinstance(b, Enum | SetType):
+        return 0
+    if isinstance(b, Array):
+        return [zero_value(b.elem) for _ in range(b.length)]
+    if isinstance(b, Record):
+        return [zero_value(f.type) for f in b.fields.values()]
+    return None  # pointers, procedures, opaque values

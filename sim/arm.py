@@ -1,0 +1,149 @@
+"""The arm's kinematics (standard DH, numpy) and its joint servo (pybullet motors).
+
+The servo is the MK-II's joint loop: pybullet's POSITION_CONTROL motors, which solve
+for each tick's joint velocity  q̇ = kp·(q* − q)/tick + q̇*  as a constraint, with the
+joint torque bounded by the PUMA's torque limits. That holds a pose under gravity with
+no steady error (the constraint supplies the gravity torque) and tracks a moving
+set-point q* with a lag of about tick/kp. The Cartesian (ALTER) channel integrates
+q̇* = J⁺·twist (damped least squares) into the set-point every tick.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pybullet as pb
+
+from sim import puma560 as P
+
+_D = np.array([j.d for j in P.DH])
+_A = np.array([j.a for j in P.DH])
+_CA = np.cos([j.alpha for j in P.DH])
+_SA = np.sin([j.alpha for j in P.DH])
+
+SERVO_KP = 0.2  # fraction of the position error removed per tick: 5 ms time constant at 1 ms
+SERVO_KD = 1.0  # velocity feed-forward taken in full
+_ZEROS = [0.0] * 6
+DLS_DAMPING = 0.01  # λ of the damped least squares, m (λ² added to J·Jᵀ)
+
+
+def dh_frames(q: np.ndarray) -> np.ndarray:
+    """The DH frames 0..6 in the world, shape (7, 4, 4): T0 = I, T6 = the flange."""
+    ct, st = np.cos(q), np.sin(q)
+    steps = np.zeros((6, 4, 4))
+    steps[:, 0, 0], steps[:, 0, 1], steps[:, 0, 2], steps[:, 0, 3] = ct, -st * _CA, st * _SA, _A * ct
+    steps[:, 1, 0], steps[:, 1, 1], steps[:, 1, 2], steps[:, 1, 3] = st, ct * _CA, -ct * _SA, _A * st
+    steps[:, 2, 1], steps[:, 2, 2], steps[:, 2, 3] = _SA, _CA, _D
+    steps[:, 3, 3] = 1.0
+    frames = np.empty((7, 4, 4))
+    frames[0] = np.eye(4)
+    for i in range(6):
+        frames[i + 1] = frames[i] @ steps[i]
+    return frames
+
+
+def flange_fk(q: np.ndarray) -> np.ndarray:
+    """The flange (DH frame 6) in the world, 4×4."""
+    return dh_frames(q)[6]
+
+
+def jacobian(q: np.ndarray) -> np.ndarray:
+    """Geometric Jacobian of the flange origin, world axes: [v; ω] = J·q̇, shape (6, 6)."""
+    frames = dh_frames(q)
+    z = frames[:6, :3, 2].T
+    r = (frames[6, :3, 3] - frames[:6, :3, 3]).T
+    j = np.empty((6, 6))
+    j[0] = z[1] * r[2] - z[2] * r[1]  # z × r, written out: np.cross costs more than the rest
+    j[1] = z[2] * r[0] - z[0] * r[2]
+    j[2] = z[0] * r[1] - z[1] * r[0]
+    j[3:] = z
+    return j
+
+
+def dls_joint_velocity(j: np.ndarray, twist: np.ndarray, damping: float = DLS_DAMPING) -> np.ndarray:
+    """q̇ = Jᵀ·(J·Jᵀ + λ²·I)⁻¹·twist: exact away from singularities, bounded near them."""
+    return j.T @ np.linalg.solve(j @ j.T + damping * damping * np.eye(6), twist)
+
+
+def scale_to_limits(qd: np.ndarray, limits: np.ndarray = P.VELOCITY_LIMIT) -> np.ndarray:
+    """Scale a joint velocity uniformly (keeping its direction) so no joint exceeds its limit."""
+    worst = float(np.max(np.abs(qd) / limits))
+    return qd / worst if worst > 1.0 else qd
+
+
+def pose_error(current: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """The twist (world axes) that takes `current` to `target` in unit time (small-angle)."""
+    r = target[:3, :3] @ current[:3, :3].T
+    w = 0.5 * np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
+    return np.concatenate([target[:3, 3] - current[:3, 3], w])
+
+
+def solve_ik(target: np.ndarray, q0: np.ndarray, iterations: int = 300, tol: float = 1e-10) -> np.ndarray | None:
+    """Flange pose → joints, by damped Newton steps from q0 (steps bounded to 0.2 rad, so
+    it starts well from a singular pose such as READY). None if it does not converge or
+    ends outside the joint limits."""
+    q = np.array(q0, dtype=float)
+    for _ in range(iterations):
+        err = pose_error(flange_fk(q), target)
+        size = float(np.linalg.norm(err))
+        if size < tol:
+            return q if np.all(q >= P.LOWER) and np.all(q <= P.UPPER) else None
+        step = dls_joint_velocity(jacobian(q), err, damping=0.05 if size > 1e-3 else 1e-4)
+        q = q + step * min(1.0, 0.2 / float(np.abs(step).max()))
+    return None
+
+
+class JointServo:
+    """Set-point, optional Cartesian twist, and the pybullet motors that follow them."""
+
+    def __init__(
+        self, client: int, body: int, joints: list[int], flange_link: int, tick: float, q0: np.ndarray
+    ) -> None:
+        self.client, self.body, self.joints, self.tick = client, body, joints, tick
+        self.flange_link = flange_link
+        self.target = np.array(q0, dtype=float)
+        self.target_velocity = np.zeros(6)
+        self.twist: np.ndarray | None = None
+        self._kp = [SERVO_KP] * 6
+        self._kd = [SERVO_KD] * 6
+        self._forces = list(P.TORQUE_LIMIT)
+        self._send()
+
+    def command(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
+        self.twist = None
+        self.target = np.clip(np.asarray(q, dtype=float), P.LOWER, P.UPPER)
+        self.target_velocity = np.zeros(6) if qd is None else np.asarray(qd, dtype=float)
+        self._send()
+
+    def command_twist(self, twist: np.ndarray) -> None:
+        self.twist = np.asarray(twist, dtype=float).copy()
+
+    def tick_update(self) -> None:
+        """Once per servo tick: integrate the Cartesian command into the set-point."""
+        if self.twist is None:
+            return
+        qd = scale_to_limits(dls_joint_velocity(self._jacobian_at_target(), self.twist))
+        self.target = np.clip(self.target + qd * self.tick, P.LOWER, P.UPPER)
+        self.target_velocity = qd
+        self._send()
+
+    def _jacobian_at_target(self) -> np.ndarray:
+        """J at the set-point, from pybullet's inverse-dynamics tree: the same numbers as
+        jacobian() (tests check it) at a fifth of the cost, which matters every tick."""
+        q = list(self.target)
+        lin, ang = pb.calculateJacobian(
+            self.body, self.flange_link, [0.0, 0.0, 0.0], q, _ZEROS, _ZEROS, physicsClientId=self.client
+        )
+        return np.array(lin + ang)
+
+    def _send(self) -> None:
+        pb.setJointMotorControlArray(
+            self.body,
+            self.joints,
+            pb.POSITION_CONTROL,
+            targetPositions=list(self.target),
+            targetVelocities=list(self.target_velocity),
+            forces=self._forces,
+            positionGains=self._kp,
+            velocityGains=self._kd,
+            physicsClientId=self.client,
+        )

@@ -1,0 +1,131 @@
+"""The wrist force/torque sensor of the paper (section 2.2): a Malta cross.
+
+A hub (tool side) joined to a rim (flange side) by four radial beams at 0°, 90°,
+180° and 270° about the sensor's +Z. Six pairs of strain gauges, one gauge on
+each side of a beam, each pair a Wheatstone half-bridge, measure the bending of
+three beams out of the plane (pairs 1-3) and of three beams in the plane
+(pairs 4-6). A wrench at the hub W = (fx, fy, fz, mx, my, mz) bends the beams;
+the amplified bridge signals are
+
+    S = G · B · W          (volts at the A/D input; B beam loads, G amplifier gains)
+
+and the sensor reports F = K · S with the calibration matrix K = (G · B)⁻¹.
+The signal chain per read: gauge and amplifier noise on S, a 12-bit bipolar
+A/D (rounding, and clipping at its rails), K · S, and the reading clipped to
+the rated maxima. See docs/sensors.md for the numbers.
+
+Statics of the cross (beam i along the unit radial u, tangent t = z × u, the
+beams transferring load to the rim at radius R; flexures at the rim release the
+beams' axial load, so a force in the plane is carried in bending by the two
+beams across it):
+
+    out-of-plane load  V = fz/4 − (m · t)/(2R)
+    in-plane load      T = (f · t)/2 + mz/(4R)
+    axial load         A = (f · u)/2   (seen only through the bridge's imbalance)
+
+A real gauge pair is slightly misaligned (angle δ about the beam axis, so it
+picks up sin δ of the other bending plane) and its two gauges are not quite
+matched (a fraction of the axial load leaks into the bridge): that is the
+cross-coupling that makes an experimentally obtained K a full matrix.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+RATED = np.array([58.8, 58.8, 58.8, 3.92, 3.92, 1.96])  # N, N·m: 6 kg, 6 kg, 6 kg, 40, 40, 20 kg·cm
+PAPER_MAX_ERROR = np.array([0.196, 0.196, 0.196, 0.0098, 0.0098, 0.0098])  # 20 g, 100 g·cm
+
+BEAM_RADIUS = 0.040  # m, where the beams hand their load to the rim
+
+
+@dataclass(frozen=True)
+class GaugePair:
+    """One half-bridge: the beam it sits on, the plane of bending it measures, its imperfections."""
+
+    beam_deg: float  # beam direction about the sensor's +Z
+    plane: str  # "out" (bending out of the XY plane, by fz, mx, my) or "in" (by fx, fy, mz)
+    misalignment_deg: float  # rotation of the gauge pair about the beam axis
+    axial_leak: float  # fraction of the beam's axial load the bridge does not cancel
+
+
+GAUGES: tuple[GaugePair, ...] = (
+    GaugePair(0.0, "out", 1.5, 0.020),
+    GaugePair(90.0, "out", -1.0, -0.015),
+    GaugePair(180.0, "out", 0.8, 0.010),
+    GaugePair(90.0, "in", -1.2, 0.025),
+    GaugePair(180.0, "in", 1.0, -0.020),
+    GaugePair(270.0, "in", 0.7, 0.015),
+)
+
+ADC_BITS = 12
+ADC_FULL_SCALE = 5.0  # V: the converter reads −5 V .. +5 V
+ADC_LSB = 2 * ADC_FULL_SCALE / 2**ADC_BITS  # V per count
+ADC_MIN, ADC_MAX = -(2 ** (ADC_BITS - 1)), 2 ** (ADC_BITS - 1) - 1
+# Each amplifier's gain puts the channel's worst rated load (every component at its
+# rated maximum, with the signs that add up on that channel) at this fraction of the
+# A/D full scale: no channel clips inside the rated box, so a component beyond its
+# rating still reconstructs beyond it and reads the rated value after the final clip.
+RATED_FRACTION_OF_FULL_SCALE = 0.9
+GAUGE_NOISE_COUNTS = 0.25  # rms noise of each bridge + amplifier, in A/D counts (0.61 mV)
+
+
+def beam_loads(gauges: tuple[GaugePair, ...] = GAUGES, radius: float = BEAM_RADIUS) -> np.ndarray:
+    """B (6×6): the load on each gauge pair's beam in its bending plane per unit wrench (N/N, N/(N·m))."""
+    rows = []
+    for g in gauges:
+        a = np.radians(g.beam_deg)
+        u = np.array([np.cos(a), np.sin(a), 0.0])
+        t = np.array([-np.sin(a), np.cos(a), 0.0])
+        out_of_plane = np.concatenate([[0.0, 0.0, 0.25], -t / (2 * radius)])
+        in_plane = np.concatenate([t / 2, [0.0, 0.0, 1.0 / (4 * radius)]])
+        axial = np.concatenate([u / 2, np.zeros(3)])
+        main, other = (out_of_plane, in_plane) if g.plane == "out" else (in_plane, out_of_plane)
+        d = np.radians(g.misalignment_deg)
+        rows.append(np.cos(d) * main + np.sin(d) * other + g.axial_leak * axial)
+    return np.array(rows)
+
+
+def amplifier_gains(b: np.ndarray) -> np.ndarray:
+    """G (6,): volts at the A/D per newton of beam load, sized to the rated maxima."""
+    worst_rated_load = np.abs(b) @ RATED
+    return RATED_FRACTION_OF_FULL_SCALE * ADC_FULL_SCALE / worst_rated_load
+
+
+SIGNAL_MATRIX = amplifier_gains(beam_loads())[:, None] * beam_loads()  # S = SIGNAL_MATRIX · W, V
+CALIBRATION_MATRIX = np.linalg.inv(SIGNAL_MATRIX)  # K: F = K · S, N/V and N·m/V
+
+
+class ForceTorqueSensor:
+    """The Malta-cross wrist sensor: true wrench in, the A/D-limited reading F = K·S out.
+
+    true_wrench and the reading are (fx, fy, fz, mx, my, mz) in the sensor frame, N and N·m,
+    as the load acts on the sensor (pressing along +Z gives fz > 0). Saturation: a channel
+    whose signal passes the A/D rails reads the rail, and each component of K·S is then
+    clipped to ±RATED; a component loaded beyond its rating reads exactly ±RATED with its
+    sign, while the other components of such a reading are unreliable when a channel has
+    hit a rail (as on the real sensor; ``saturated`` says so).
+    """
+
+    def __init__(self, rng: np.random.Generator, *, noise: bool = True) -> None:
+        self._rng = rng
+        self._noise_volts = GAUGE_NOISE_COUNTS * ADC_LSB if noise else 0.0
+        self.K = CALIBRATION_MATRIX
+        self.rated = RATED
+        self.last_counts = np.zeros(6, dtype=np.int64)  # the A/D output of the last read
+        self.saturated = False  # did a channel hit an A/D rail in the last read?
+
+    def signals(self, true_wrench: np.ndarray) -> np.ndarray:
+        """S (6,): the noise-free amplified bridge signals, V, before the A/D."""
+        return SIGNAL_MATRIX @ np.asarray(true_wrench, dtype=float)
+
+    def read(self, true_wrench: np.ndarray) -> np.ndarray:
+        """One sample: the reading (6,) for the wrench acting now."""
+        noise = self._rng.standard_normal(6) * self._noise_volts
+        s = SIGNAL_MATRIX @ np.asarray(true_wrench, dtype=float) + noise
+        counts = np.clip(np.rint(s / ADC_LSB), ADC_MIN, ADC_MAX)
+        self.saturated = bool(np.any((counts == ADC_MIN) | (counts == ADC_MAX)))
+        self.last_counts = counts.astype(np.int64)
+        return np.clip(self.K @ (counts * ADC_LSB), -RATED, RATED)

@@ -1,0 +1,54 @@
+"""The ultrasonic range finder at the gripper's base (paper section 2.2).
+
+An electrostatic Polaroid transducer: it sends a pulse along its +Z and times
+the first echo. The same membrane emits and receives, so the receiver is
+blanked while it rings: echoes from nearer than DEAD_ZONE are not heard (an
+object there masks the part of the beam it covers), and echoes from beyond
+MAX_RANGE come too late. The beam is cast as the axis and a narrow ring of
+rays; the nearest heard echo wins. A smooth surface tilted more than
+MAX_INCIDENCE from a ray sends that ray's pulse away (no echo from it).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from sim.sensors.infrared import RayCone, cone_directions
+
+DEAD_ZONE = 0.30  # m
+MAX_RANGE = 1.80  # m
+BEAM_HALF_ANGLE = np.radians(5.0)  # the ring of rays around the axis
+RING_RAYS = 4
+MAX_INCIDENCE = np.radians(45.0)
+NOISE = 0.001  # m rms (air turbulence, echo-detection jitter)
+RESOLUTION = 0.001  # m: the range counter's step
+
+
+class Ultrasound:
+    """The gripper's ultrasonic sensor: a range in m, or None for no echo (dead zone, beyond range)."""
+
+    dead_zone = DEAD_ZONE
+    max_range = MAX_RANGE
+
+    def __init__(self, rng: np.random.Generator, *, noise: bool = True) -> None:
+        self._rng = rng
+        self._noise = NOISE if noise else 0.0
+        directions = cone_directions(RING_RAYS, BEAM_HALF_ANGLE)
+        self._cone = RayCone(directions, np.full(len(directions), MAX_RANGE))
+
+    def echo(self, client_id: int, pose_world: np.ndarray) -> float | None:
+        """The noise-free distance of the nearest heard echo, m, or None."""
+        hits = self._cone.cast(client_id, np.asarray(pose_world, dtype=float).reshape(1, 4, 4))
+        heard = (hits.distance >= DEAD_ZONE) & (hits.cos_incidence >= np.cos(MAX_INCIDENCE))
+        if not heard.any():
+            return None
+        return float(hits.distance[heard].min())
+
+    def sample(self, client_id: int, pose_world: np.ndarray) -> float | None:
+        """One ranging: m, to the counter's resolution, or None (no echo, or in the dead zone)."""
+        noise = self._rng.standard_normal() * self._noise  # drawn every sample: streams stay aligned
+        r = self.echo(client_id, pose_world)
+        if r is None:
+            return None
+        measured = round((r + noise) / RESOLUTION) * RESOLUTION
+        return measured if DEAD_ZONE <= measured <= MAX_RANGE else None

@@ -1,0 +1,329 @@
+"""SimCell: the simulated workcell behind the RobotBackend protocol (sim/backend.py).
+
+One pybullet world (headless unless gui=True) with the PUMA 560 of sim/data/puma560.urdf
+at READY holding the peg, the cell of sim/cell.py, the joint servo of sim/arm.py, the
+contact element of sim/contact.py and the sensor models of sim/sensors/. Physics and
+servo run at one tick (1 ms by default); rays are cast only when a sensor is read.
+
+Per tick: the servo integrates a Cartesian command into its set-point, the contact
+element turns the tool's penetration into a wrench that is applied to the tool link,
+and pybullet steps. The arm's own links do not collide through pybullet (their
+collision group is 0, which also makes them invisible to the sensors' rays).
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+import numpy as np
+import pybullet as pb
+
+from sim import puma560 as P
+from sim.arm import JointServo, jacobian
+from sim.backend import IR_NAMES, ToolInfo
+from sim.cell import Cell, build_cell
+from sim.contact import ContactElement, ContactResult, Obstacles, Spheres, finger_spheres, join
+from sim.contact import peg_spheres, sharp_peg_spheres
+from sim.make_urdf import URDF_PATH
+from sim.sensors.force import ForceTorqueSensor
+from sim.sensors.infrared import InfraredArray
+from sim.sensors.ultrasound import Ultrasound
+
+GRAVITY = np.array([0.0, 0.0, -9.81])
+TOOL_NAMES = ("peg", "sharp_peg", "none")
+_TOOL_Z = P.FINGER_TIP  # the tool link's frame is ToolRef: z = FINGER_TIP on the flange axis
+_SENSOR_IN_TOOL = np.array([0.0, 0.0, P.SENSOR_Z - P.FINGER_TIP])
+_GUI_REFRESH_TICKS = 20  # in GUI mode, the tool's picture follows the gripper this often
+
+
+def _tool_infos() -> dict[str, ToolInfo]:
+    """Each tool with the load the force sensor carries: gripper (with fingers) + tool."""
+    grip_m, grip_z = P.GRIPPER_LOAD_MASS, P.GRIPPER_LOAD_COM_Z - P.SENSOR_Z
+    infos = {}
+    for name, mass, com_z, tip in (
+        ("peg", P.PEG_MASS, P.PEG_COM_Z, P.PEGTIP_FRAME),
+        ("sharp_peg", P.SHARP_PEG_MASS, P.SHARP_PEG_COM_Z, P.PEGTIP_FRAME),
+        ("none", 0.0, P.SENSOR_Z, P.TOOLREF_FRAME),
+    ):
+        total = grip_m + mass
+        z = (grip_m * grip_z + mass * (com_z - P.SENSOR_Z)) / total
+        infos[name] = ToolInfo(name, tip.copy(), total, np.array([0.0, 0.0, z]))
+    return infos
+
+
+def _tool_spheres(name: str) -> Spheres:
+    """Contact spheres of the tool and the finger tips, in the tool link frame."""
+    fingers = finger_spheres(P.FINGER_Y, 0.0, 0.0075)
+    tip = P.PEG_TIP - _TOOL_Z
+    if name == "peg":
+        return join(peg_spheres(tip, P.PEG_RADIUS, shaft_from=0.0), fingers)
+    if name == "sharp_peg":
+        return join(sharp_peg_spheres(tip, P.PEG_RADIUS, P.SHARP_CONE, shaft_from=0.0), fingers)
+    return fingers
+
+
+class SimCell:
+    """The PUMA 560 cell in pybullet, implementing sim.backend.RobotBackend (SI units)."""
+
+    def __init__(self, seed: int = 0, gui: bool = False, tick: float = 0.001) -> None:
+        if gui and not os.environ.get("DISPLAY"):
+            raise RuntimeError("gui=True needs a display, and DISPLAY is not set (run headless without --gui)")
+        self._tick = float(tick)
+        self._gui = gui
+        self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
+        pb.setGravity(*GRAVITY, physicsClientId=self.client)
+        pb.setTimeStep(self._tick, physicsClientId=self.client)
+        self.arm = pb.loadURDF(
+            str(URDF_PATH), useFixedBase=True, flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=self.client
+        )
+        links = {
+            pb.getJointInfo(self.arm, i, physicsClientId=self.client)[12].decode(): i
+            for i in range(pb.getNumJoints(self.arm, physicsClientId=self.client))
+        }
+        self.joints = [links[f"link{i}"] for i in range(1, 7)]
+        self.flange_link, self.tool_link, self.sensor_joint = links["flange"], links["tool"], links["gripper"]
+        for link in range(-1, len(links)):
+            pb.setCollisionFilterGroupMask(self.arm, link, 0, 0, physicsClientId=self.client)
+        for j, q in zip(self.joints, P.QR, strict=True):
+            pb.resetJointState(self.arm, j, q, physicsClientId=self.client)
+        self.cell: Cell = build_cell(self.client)
+        self.servo = JointServo(self.client, self.arm, self.joints, self.flange_link, self._tick, P.QR)
+
+        rng = np.random.default_rng(seed)
+        force_rng, ir_rng, us_rng = rng.spawn(3)
+        self._ft = ForceTorqueSensor(force_rng)
+        self._ir = InfraredArray(ir_rng)
+        self._us = Ultrasound(us_rng)
+
+        self._tools = _tool_infos()
+        self._tool = self._tools["peg"]
+        self._contact = ContactElement(Obstacles(self.cell.boxes), _tool_spheres("peg"))
+        self._contact_top = self._contact.obstacles.top
+        self._last_contact: ContactResult | None = None
+        self._state = self._prev_state = self._tool_state()
+        self._tool_visual = -1
+        self._ticks = 0
+        self.equip("peg")
+
+    # ---------------------------------------------------------- time
+    def time(self) -> float:
+        return self._ticks * self._tick
+
+    @property
+    def tick(self) -> float:
+        return self._tick
+
+    def step(self, dt: float) -> None:
+        for _ in range(max(int(round(dt / self._tick)), 0)):
+            self._step_tick()
+
+    def _step_tick(self) -> None:
+        self.servo.tick_update()
+        self._prev_state, self._state = self._state, self._tool_state()
+        contact = self._contact_wrench(self._state)
+        if contact is not None:
+            pb.applyExternalForce(
+                self.arm, self.tool_link, contact.force.tolist(), contact.origin.tolist(), pb.WORLD_FRAME,
+                physicsClientId=self.client,
+            )
+            pb.applyExternalTorque(
+                self.arm, self.tool_link, contact.torque.tolist(), pb.WORLD_FRAME, physicsClientId=self.client
+            )
+        self._last_contact = contact
+        pb.stepSimulation(physicsClientId=self.client)
+        self._ticks += 1
+        if self._gui and self._ticks % _GUI_REFRESH_TICKS == 0:
+            self._place_tool_visual()
+
+    def _tool_state(self) -> tuple:
+        return pb.getLinkState(
+            self.arm, self.tool_link, computeLinkVelocity=1, computeForwardKinematics=1, physicsClientId=self.client
+        )
+
+    def _contact_wrench(self, state: tuple) -> ContactResult | None:
+        if state[4][2] - self._contact._reach > self._contact_top:  # far above the cell: nothing to do
+            return None
+        rotation = np.array(pb.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+        return self._contact.wrench(
+            np.array(state[4]), rotation, np.array(state[0]), np.array(state[6]), np.array(state[7])
+        )
+
+    # ---------------------------------------------------------- arm state
+    def joint_positions(self) -> np.ndarray:
+        states = pb.getJointStates(self.arm, self.joints, physicsClientId=self.client)
+        return np.array([s[0] for s in states])
+
+    def joint_velocities(self) -> np.ndarray:
+        states = pb.getJointStates(self.arm, self.joints, physicsClientId=self.client)
+        return np.array([s[1] for s in states])
+
+    def joint_limits(self) -> tuple[np.ndarray, np.ndarray]:
+        return P.LOWER.copy(), P.UPPER.copy()
+
+    def velocity_limits(self) -> np.ndarray:
+        return P.VELOCITY_LIMIT.copy()
+
+    def flange_pose(self) -> np.ndarray:
+        state = pb.getLinkState(self.arm, self.flange_link, computeForwardKinematics=1, physicsClientId=self.client)
+        return _pose(state[4], state[5])
+
+    def jacobian(self) -> np.ndarray:
+        return jacobian(self.joint_positions())
+
+    # ---------------------------------------------------------- commands
+    def command_joints(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
+        self.servo.command(q, qd)
+
+    def command_cartesian_velocity(self, twist: np.ndarray) -> None:
+        self.servo.command_twist(twist)
+
+    def hold(self) -> None:
+        self.servo.command(self.joint_positions())
+
+    # ---------------------------------------------------------- tools
+    def tools(self) -> dict[str, ToolInfo]:
+        return dict(self._tools)
+
+    def equip(self, name: str) -> ToolInfo:
+        if name not in self._tools:
+            raise ValueError(f"unknown tool {name!r}; the changer holds {', '.join(TOOL_NAMES)}")
+        self._tool = self._tools[name]
+        mass = self._tool.mass - P.GRIPPER_LOAD_MASS
+        pb.changeDynamics(self.arm, self.tool_link, mass=max(mass, 1e-4), physicsClientId=self.client)
+        self._contact.set_spheres(_tool_spheres(name))
+        self._make_tool_visual(name)
+        return self._tool
+
+    def equipped(self) -> ToolInfo:
+        return self._tool
+
+    def sensor_frame(self) -> np.ndarray:
+        return P.SENSOR_FRAME.copy()
+
+    def gripper_frame(self) -> np.ndarray:
+        return P.TOOLREF_FRAME.copy()
+
+    # ---------------------------------------------------------- sensors
+    def true_wrench(self) -> np.ndarray:
+        """The wrench the sensor applies to its load (gripper + tool), in the sensor frame,
+        N and N·m about the sensor origin: the tool's push on the cell plus m·(a − g).
+        Pressing along the sensor's +Z gives fz > 0; at rest it is −m·g (the load held up)."""
+        state = self._state
+        rotation = np.array(pb.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+        origin = np.array(state[4]) + rotation @ _SENSOR_IN_TOOL
+        com = origin + rotation @ self._tool.com
+        accel = self._load_acceleration(rotation, com)
+        force = self._tool.mass * (accel - GRAVITY)
+        moment = np.cross(com - origin, force)
+        contact = self._last_contact
+        if contact is not None:
+            force = force - contact.force
+            moment = moment - contact.torque - np.cross(contact.origin - origin, contact.force)
+        return np.concatenate([rotation.T @ force, rotation.T @ moment])
+
+    def _load_acceleration(self, rotation: np.ndarray, com: np.ndarray) -> np.ndarray:
+        """Linear acceleration of the load's centre of mass over the last tick (finite
+        difference of pybullet's link velocities, moved to the load's centre of mass)."""
+        velocities = []
+        for state in (self._prev_state, self._state):
+            v, w = np.array(state[6]), np.array(state[7])
+            velocities.append(v + np.cross(w, com - np.array(state[0])))
+        return (velocities[1] - velocities[0]) / self._tick
+
+    def read_force(self) -> np.ndarray:
+        return self._ft.read(self.true_wrench())
+
+    def _ir_poses(self) -> list[np.ndarray]:
+        flange = self.flange_pose()
+        return [flange @ P.IR_FRAMES[name] for name in IR_NAMES]
+
+    def read_ir(self) -> np.ndarray:
+        return self._ir.sample(self.client, self._ir_poses(), self.cell.material_of)
+
+    def ir_calibration(self, material: str) -> tuple[np.ndarray, np.ndarray]:
+        return self._ir.calibration(material)
+
+    def ir_materials(self) -> list[str]:
+        return self._ir.materials()
+
+    def ir_max_range(self) -> float:
+        return float(self._ir.max_range)
+
+    def read_ultrasound(self) -> float | None:
+        return self._us.sample(self.client, self.flange_pose() @ P.ULTRASOUND_FRAME)
+
+    # ---------------------------------------------------------- world model
+    def objects(self) -> dict[str, np.ndarray]:
+        return {name: f.copy() for name, f in self.cell.objects.items()}
+
+    # ---------------------------------------------------------- pictures and the rest
+    def snapshot(self, path: str | Path, width: int = 800, height: int = 600) -> Path:
+        """A picture of the cell, rendered headless by pybullet's TinyRenderer, as PNG."""
+        from sim.snapshot import render_png
+
+        self._place_tool_visual()
+        return render_png(self.client, Path(path), width, height)
+
+    def contact(self) -> ContactResult | None:
+        """The contact wrench of the last tick (world), None if nothing touched."""
+        return self._last_contact
+
+    def close(self) -> None:
+        if self.client >= 0:
+            pb.disconnect(self.client)
+            self.client = -1
+
+    def _make_tool_visual(self, name: str) -> None:
+        if self._tool_visual >= 0:
+            pb.removeBody(self._tool_visual, physicsClientId=self.client)
+            self._tool_visual = -1
+        if name == "none":
+            return
+        shape = _tool_visual_shape(self.client, name)
+        self._tool_visual = pb.createMultiBody(0.0, -1, shape, physicsClientId=self.client)
+        self._place_tool_visual()
+
+    def _place_tool_visual(self) -> None:
+        if self._tool_visual < 0:
+            return
+        state = pb.getLinkState(self.arm, self.tool_link, computeForwardKinematics=1, physicsClientId=self.client)
+        pb.resetBasePositionAndOrientation(self._tool_visual, state[4], state[5], physicsClientId=self.client)
+
+
+def _pose(position, quaternion) -> np.ndarray:
+    t = np.eye(4)
+    t[:3, :3] = np.array(pb.getMatrixFromQuaternion(quaternion)).reshape(3, 3)
+    t[:3, 3] = position
+    return t
+
+
+def _tool_visual_shape(client: int, name: str) -> int:
+    """The tool's picture in the tool link frame: a cylinder with a round or a stepped point."""
+    r, top, tip = P.PEG_RADIUS, P.PEG_TOP - _TOOL_Z, P.PEG_TIP - _TOOL_Z
+    rgba = [0.72, 0.74, 0.78, 1.0]
+    if name == "peg":
+        cylinders = [(r, top, tip - r)]
+        spheres = [(r, tip - r)]
+    else:
+        cone_start = tip - P.SHARP_CONE
+        steps = 5
+        cylinders = [(r, top, cone_start)]
+        for k in range(steps):  # the cone as a stack of ever thinner discs
+            z0 = cone_start + k * P.SHARP_CONE / steps
+            cylinders.append((r * (1 - (k + 0.5) / steps), z0, z0 + P.SHARP_CONE / steps))
+        spheres = []
+    types = [pb.GEOM_CYLINDER] * len(cylinders) + [pb.GEOM_SPHERE] * len(spheres)
+    radii = [c[0] for c in cylinders] + [s[0] for s in spheres]
+    lengths = [c[2] - c[1] for c in cylinders] + [0.0] * len(spheres)
+    positions = [[0.0, 0.0, (c[1] + c[2]) / 2] for c in cylinders] + [[0.0, 0.0, s[1]] for s in spheres]
+    return pb.createVisualShapeArray(
+        shapeTypes=types,
+        radii=radii,
+        lengths=lengths,
+        halfExtents=[[0.0, 0.0, 0.0]] * len(types),
+        rgbaColors=[rgba] * len(types),
+        visualFramePositions=positions,
+        physicsClientId=client,
+    )
+

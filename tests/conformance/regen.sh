@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Regenerate the golden outputs NAME.expected of the conformance programs with GNU Modula-2.
+#   bash tests/conformance/regen.sh            # every NAME.mod
+#   bash tests/conformance/regen.sh sets queens  # only these
+# Each program runs through /work/shared/tools/gm2-ref (gm2 -fpim -fsoft-check-all), fed NAME.stdin
+# when it exists. A program whose text contains the marker  (* gm2: nocheck *)  is compiled with the
+# SPEC's own command line instead (no -fsoft-check-all): gm2 12's soft checks abort on mixed-sign DIV.
+# A program marked  (* gm2: halts *)  may end with a non-zero status (gm2's HALT aborts).
+# Never edit an .expected file by hand.
+set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
+gm2ref=${GM2REF:-/work/shared/tools/gm2-ref}
+cd "$here"
+names=("$@")
+if [ ${#names[@]} -eq 0 ]; then
+  names=()
+  for f in *.mod; do names+=("${f%.mod}"); done
+fi
+failed=0
+for name in "${names[@]}"; do
+  input=/dev/null
+  [ -f "$name.stdin" ] && input="$name.stdin"
+  if grep -q '(\* gm2: nocheck \*)' "$name.mod"; then
+    work=$(mktemp -d)
+    cp "$name.mod" "$work/"
+    ( cd "$work" && gm2 -fpim -flibs=log,pim,iso "$name.mod" -o prog -lm ) >&2
+    "$work/prog" < "$input" > "$name.expected"
+    rm -rf "$work"
+  else
+    status=0
+    "$gm2ref" "$name.mod" < "$input" > "$name.expected" 2> "$name.gm2err" || status=$?
+    if [ $status -ne 0 ] && ! grep -q '(\* gm2: halts \*)' "$name.mod"; then
+      cat "$name.gm2err" >&2; echo "$name: gm2 failed (status $status)" >&2; failed=1
+    fi
+    rm -f "$name.gm2err"
+  fi
+  echo "$name.expected: $(wc -l < "$name.expected") lines"
+done
+exit $failed

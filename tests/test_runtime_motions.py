@@ -1,0 +1,248 @@
+"""Motions and CompMove in closed loop on the real pybullet cell (sim/simcell.py).
+
+One SimCell per module; each test starts from the same arm state (the cell's reset).
+Behaviour is measured from the trace CSV, as a user would."""
+
+from __future__ import annotations
+
+import csv
+import math
+
+import numpy as np
+import pytest
+
+from april_lang.runtime import frames
+from april_lang.runtime.errors import SafetyStop
+from april_lang.runtime.robot import Robot
+from april_lang.runtime.values import (
+    UND,
+    Distances,
+    Either,
+    Force,
+    ForceAbove,
+    Reached,
+    Sensor,
+    Status,
+    After,
+)
+
+simcell = pytest.importorskip("sim.simcell")
+
+DOWN = (0.0, 180.0, 0.0)  # rx, ry, rz: tool +Z down, tool +Y along the world's +Y
+X, Y, Z = 0, 1, 2
+
+
+@pytest.fixture(scope="module")
+def cell():
+    c = simcell.SimCell(seed=0)
+    yield c
+    c.close() if hasattr(c, "close") else None
+
+
+def fresh_robot(cell, tmp_path, period_ms: int, **kw) -> Robot:
+    cell.reset()
+    return Robot(cell, period_ms=period_ms, trace_path=str(tmp_path / "trace.csv"), **kw)
+
+
+def read_trace(path) -> list[dict[str, str]]:
+    with open(path, newline="") as f:
+        return list(csv.DictReader(f))
+
+
+def column(rows, name: str) -> np.ndarray:
+    return np.array([float(r[name]) if r[name] != "" else math.nan for r in rows])
+
+
+def contour_point(robot: Robot, y_mm: float, height_mm: float) -> np.ndarray:
+    """A pose with the tool pointing down, y_mm along the contour's profile, height_mm above its origin."""
+    c = robot.obj("contour")
+    p = c[:3, 3] + c[:3, :3] @ np.array([0.0, y_mm, height_mm])
+    return frames.trans(*p, *DOWN)
+
+
+def over_the_contour_start(robot: Robot, height_mm: float) -> None:
+    robot.tool(robot.peg_tip())
+    robot.move(contour_point(robot, 10.0, height_mm))
+
+
+# ---------------------------------------------------------------- position motions
+
+
+def test_move_reaches_the_pose_and_traces_every_period(cell, tmp_path):
+    robot = fresh_robot(cell, tmp_path, 28)
+    goal = frames.trans(550, -100, 700, *DOWN)
+    assert robot.move(goal) == Status.Ok
+    assert frames.distance(robot.here(), goal) < 0.5
+    assert robot.moves(frames.shift(goal, 0, 100, -50)) == Status.Ok
+    assert frames.distance(robot.here(), frames.shift(goal, 0, 100, -50)) < 0.5
+    robot.close()
+    rows = read_trace(tmp_path / "trace.csv")
+    t = column(rows, "t")
+    assert np.allclose(np.diff(t), 0.028, atol=1e-6)
+    assert {r["motion"] for r in rows} == {"Move", "MoveS"}
+
+
+def test_moves_keeps_a_straight_line(cell, tmp_path):
+    robot = fresh_robot(cell, tmp_path, 4)
+    start = frames.trans(500, -200, 650, *DOWN)
+    robot.move(start)
+    robot.speed(100)
+    end = frames.shift(start, 0, 300, 0)
+    robot.moves(end)
+    robot.close()
+    rows = [r for r in read_trace(tmp_path / "trace.csv") if r["motion"] == "MoveS"]
+    x, z = column(rows, "x"), column(rows, "z")
+    assert np.max(np.abs(x - 500)) < 1.0 and np.max(np.abs(z - 650)) < 1.0
+
+
+def test_out_of_reach_is_reported_before_moving(cell, tmp_path):
+    robot = fresh_robot(cell, tmp_path, 28)
+    q0 = cell.joint_positions().copy()
+    with pytest.raises(SafetyStop) as err:
+        robot.move(frames.trans(2500, 0, 500, *DOWN))
+    assert err.value.status == "OutOfReach"
+    robot.tolerate(True)
+    assert robot.moves(frames.trans(2500, 0, 500, *DOWN)) == Status.OutOfReach
+    assert robot.compmove(
+        Sensor.ForceSensor, frames.null(), frames.trans(0, 0, 3000), Force((0, 0, 5, 0, 0, 0)), Reached(Y)
+    ) == Status.OutOfReach
+    assert np.allclose(cell.joint_positions(), q0, atol=1e-6)
+    assert robot.steps == 0
+    robot.close()
+
+
+def test_movej_past_a_joint_limit_is_refused(cell, tmp_path):
+    robot = fresh_robot(cell, tmp_path, 28)
+    robot.tolerate(True)
+    assert robot.movej(0, 90, -90, 0, 120, 0) == Status.JointLimit
+    assert robot.steps == 0
+
+
+# ---------------------------------------------------------------- guarded and compliant motions
+
+
+def test_guarded_approach_ends_on_force_above(cell, tmp_path):
+    robot = fresh_robot(cell, tmp_path, 4)
+    over_the_contour_start(robot, 20.0)
+    robot.force_ref(robot.peg_tip())
+    tip = robot.peg_tip()
+    target = contour_point(robot, 10.0, -30.0)  # below the surface: the force ends it first
+    status = robot.compmove(Sensor.ForceSensor, tip, target, Force((0, 0, 5, 0, 0, 0)), ForceAbove(Z, 3.0))
+    assert status == Status.EndForce
+    fz = robot.read_force().values[2]
+    assert 2.0 < fz < 6.0
+    robot.close()
+
+
+def contour_follow(cell, tmp_path, period_ms: int) -> list[dict[str, str]]:
+    """Table 1(a): ForceRef(PegTip); Speed(10); Fd = (0,0,5,0,0,0); CompMove(..., Reached(Y))."""
+    robot = fresh_robot(cell, tmp_path, period_ms)
+    over_the_contour_start(robot, 15.0)
+    tip = robot.peg_tip()
+    robot.force_ref(tip)
+    robot.speed(10.0)
+    target = contour_point(robot, 310.0, 0.0)
+    status = robot.compmove(Sensor.ForceSensor, tip, target, Force((0, 0, 5.0, 0, 0, 0)), Reached(Y))
+    assert status == Status.EndReached
+    robot.close()
+    return [r for r in read_trace(tmp_path / "trace.csv") if r["motion"] == "CompMove"]
+
+
+def split_by_profile(robot_rows, contour_y0_mm: float):
+    from sim.cell import PROFILE_Y
+
+    corners = np.array(PROFILE_Y[1:5]) * 1000.0
+    y = column(robot_rows, "y") - contour_y0_mm
+    near_corner = np.min(np.abs(y[:, None] - corners[None, :]), axis=1) < 5.0
+    on_slope = ((y > corners[0]) & (y < corners[1])) | ((y > corners[2]) & (y < corners[3]))
+    return y, ~on_slope & ~near_corner, on_slope | near_corner
+
+
+@pytest.mark.parametrize("period_ms", [4, 28])
+def test_contour_following_keeps_the_force(cell, tmp_path, period_ms):
+    rows = contour_follow(cell, tmp_path, period_ms)
+    fz = column(rows, "fz")
+    first = int(np.argmax(fz > 2.5))
+    assert fz[first] > 2.5, "never touched"
+    after = rows[first:]
+    y0 = frames.from_si(cell.objects()["contour"])[1, 3]
+    y, flat, slope = split_by_profile(after, y0)
+    err = fz[first:] - 5.0
+    rms_flat = math.sqrt(np.mean(err[flat] ** 2))
+    rms_slope = math.sqrt(np.mean(err[slope] ** 2))
+    assert rms_flat < 0.5, rms_flat
+    assert rms_slope < 1.5, rms_slope
+    assert np.min(fz[first:]) > 0.5, "contact lost"
+    assert y[-1] == pytest.approx(310.0, abs=0.6)
+
+
+def test_proximity_following_keeps_the_distance_without_touching(cell, tmp_path):
+    """Table 1(b): ProxDef(ToolRef); Speed(10); Dd = (d, d, Und...); CompMove(ProxSensor, ..., Reached(Y))."""
+    robot = fresh_robot(cell, tmp_path, 28)
+    robot.equip("none")
+    ref = robot.tool_ref()
+    robot.tool(ref)
+    robot.move(contour_point(robot, 10.0, 25.0))
+    robot.prox_def(ref)
+    robot.speed(10.0)
+    d = 10.0
+    target = contour_point(robot, 300.0, d)
+    status = robot.compmove(Sensor.ProxSensor, ref, target, Distances((d, d, UND, UND, UND, UND)), Reached(Y))
+    assert status == Status.EndReached
+    robot.close()
+    rows = [r for r in read_trace(tmp_path / "trace.csv") if r["motion"] == "CompMove"]
+    rf, lf = column(rows, "d_RF"), column(rows, "d_LF")
+    settled = int(np.argmax((np.abs(rf - d) < 1.0) & (np.abs(lf - d) < 1.0)))
+    e = np.concatenate([rf[settled:] - d, lf[settled:] - d])
+    assert math.sqrt(np.nanmean(e**2)) < 1.0
+    assert np.nanmin(np.concatenate([rf, lf])) > 2.0
+    assert np.max(np.abs(column(rows, "fz"))) < 1.0  # never touched
+
+
+def test_over_force_stops_the_arm_within_one_period(cell, tmp_path):
+    robot = fresh_robot(cell, tmp_path, 28)
+    over_the_contour_start(robot, 15.0)
+    tip = robot.peg_tip()
+    robot.force_ref(tip)
+    robot.speed(10.0)
+    target = contour_point(robot, 310.0, 0.0)
+    with pytest.raises(SafetyStop) as err:
+        robot.compmove(Sensor.ForceSensor, tip, target, Force((0, 0, 80.0, 0, 0, 0)), Reached(Y))
+    assert err.value.status == "OverForce"
+    assert np.max(np.abs(cell.joint_velocities())) < math.radians(0.05)
+    robot.close()
+    rows = read_trace(tmp_path / "trace.csv")
+    fz = column(rows, "fz")
+    assert fz.max() > 40.0
+    assert fz.max() <= 58.8 * 1.10
+    assert rows[-1]["status"] == "OverForce"
+
+
+def test_tolerated_stop_and_end_conditions(cell, tmp_path):
+    robot = fresh_robot(cell, tmp_path, 28)
+    over_the_contour_start(robot, 30.0)
+    robot.tolerate(True)
+    tip = robot.peg_tip()
+    robot.force_limit(Force((UND, UND, 4.0, UND, UND, UND)))
+    target = contour_point(robot, 10.0, -30.0)
+    status = robot.compmove(Sensor.ForceSensor, tip, target, Force((0, 0, 10, 0, 0, 0)), After(5.0))
+    assert status == Status.OverForce and robot.status() == Status.OverForce
+    robot.force_limit(Force((UND,) * 6))
+    robot.depart(20.0)
+    status = robot.compmove(
+        Sensor.ForceSensor, tip, target, Force((0, 0, 0, 0, 0, 0)), Either(After(0.5), ForceAbove(Z, 50))
+    )
+    assert status == Status.EndTime
+    robot.close()
+
+
+def test_max_steps_stops_with_a_runtime_error(cell, tmp_path):
+    from april_lang.runtime.errors import RuntimeFault
+
+    robot = fresh_robot(cell, tmp_path, 28, max_steps=10)
+    with pytest.raises(RuntimeFault) as err:
+        robot.move(frames.trans(550, -100, 700, *DOWN))
+    assert "max-steps" in err.value.message
+    assert np.max(np.abs(cell.joint_velocities())) < math.radians(0.05)
+    robot.close()
+    assert len(read_trace(tmp_path / "trace.csv")) >= 10
