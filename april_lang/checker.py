@@ -121,7 +121,9 @@ class Checker:
         self.scope = Scope(mod.name.name, 0, self.universe)
         self.info = ModuleInfo(mod.name.name, self.scope)
         if mod.end_name.name != mod.name.name:
-            self.error(mod.end_name.pos, f"module name at END is {mod.end_name.name}, expected {mod.name.name}")
+            self.error(
+                mod.end_name.pos, f"module name at END is {mod.end_name.name}, expected {mod.name.name}"
+            )
         for imp in mod.imports:
             self.import_(imp)
         self.declarations(mod.decls)
@@ -156,7 +158,7 @@ class Checker:
         self.proc = None
         for imp in tree.imports:
             self.import_(imp)
-        for key in native.unions:
+        for _key in native.unions:
             pass  # union types are declared opaque in the interface; handled below
         for decl in tree.decls:
             if isinstance(decl, A.TypeDecl) and decl.typ is None:
@@ -188,7 +190,9 @@ class Checker:
                 sym.type.member_types = [  # type: ignore[attr-defined]
                     self.scope.symbols[m].type for m in sym.type.members if m in self.scope.symbols
                 ]
-        modsym.exports = {k: v for k, v in self.scope.symbols.items() if v.pos is not None or k in native.constants}
+        modsym.exports = {
+            k: v for k, v in self.scope.symbols.items() if v.pos is not None or k in native.constants
+        }
         for k, v in self.scope.symbols.items():
             if isinstance(v, TypeSym | ConstSym | ProcSym | VarSym):
                 modsym.exports[k] = v
@@ -485,7 +489,12 @@ class Checker:
     def same(self, a: T.Type, b: T.Type) -> bool:
         if a is b or a is ERROR or b is ERROR:
             return True
-        if isinstance(a, T.Basic) and isinstance(b, T.Basic) and a.kind == b.kind and a.kind in ("real", "int"):
+        if (
+            isinstance(a, T.Basic)
+            and isinstance(b, T.Basic)
+            and a.kind == b.kind
+            and a.kind in ("real", "int")
+        ):
             return True  # REAL = LONGREAL, INTEGER = LONGINT (both 64-bit / 32-bit here)
         if isinstance(a, T.OpenArray) and isinstance(b, T.OpenArray):
             return self.same(a.elem, b.elem)
@@ -519,6 +528,8 @@ class Checker:
             return ba
         if is_char_like(a) and is_char_like(b):
             return T.CHAR
+        if isinstance(ba, T.ProcType) and isinstance(bb, T.ProcType) and self.proc_types_match(ba, bb):
+            return ba
         if ba is T.NILTYPE and isinstance(bb, T.Pointer | T.ProcType):
             return bb
         if bb is T.NILTYPE and isinstance(ba, T.Pointer | T.ProcType):
@@ -560,7 +571,10 @@ class Checker:
             return False
         if a.result is not None and b.result is not None and not self.same(a.result, b.result):
             return False
-        return all(p.is_var == q.is_var and self.same(p.type, q.type) for p, q in zip(a.params, b.params))
+        return all(
+            p.is_var == q.is_var and self.same(p.type, q.type)
+            for p, q in zip(a.params, b.params, strict=False)
+        )
 
     def coerce(self, e: A.Expr, target: T.Type) -> None:
         """Convert a constant to the representation of the type it is used as."""
@@ -644,8 +658,10 @@ class Checker:
                 return ERROR
             return self.symbol_use(e, sym)
         if isinstance(e, A.Field):
-            if isinstance(e.base, A.Name) and isinstance(self.scope.lookup(e.base.name), ModuleSym) and not any(
-                e.base.name in r.fields for r, _ in self.withs
+            if (
+                isinstance(e.base, A.Name)
+                and isinstance(self.scope.lookup(e.base.name), ModuleSym)
+                and not any(e.base.name in r.fields for r, _ in self.withs)
             ):
                 modsym = self.scope.lookup(e.base.name)
                 e.base.symbol = modsym
@@ -662,7 +678,9 @@ class Checker:
                 self.error(e.pos, f"{e.name}: a pointer must be dereferenced with ^ before selecting a field")
                 return ERROR
             if not isinstance(rec, T.Record):
-                self.error(e.pos, f"field selection .{e.name} on a value of type {type_name(bt)}, not a record")
+                self.error(
+                    e.pos, f"field selection .{e.name} on a value of type {type_name(bt)}, not a record"
+                )
                 return ERROR
             f = rec.fields.get(e.name)
             if f is None:
@@ -679,19 +697,29 @@ class Checker:
                 bt = T.base_of(t)
                 if isinstance(bt, T.Array):
                     if it is not ERROR and not self.assignable(bt.index, it, ix):
-                        self.error(ix.pos, f"type mismatch: index of type {type_name(bt.index)} expected, "
-                                   f"found {type_name(it)}")
+                        self.error(
+                            ix.pos,
+                            f"type mismatch: index of type {type_name(bt.index)} expected, "
+                            f"found {type_name(it)}",
+                        )
                     elif isinstance(ix.const_value, int):
                         self.coerce(ix, bt.index)
-                        if isinstance(ix.const_value, int) and not bt.lo <= ix.const_value < bt.lo + bt.length:
-                            self.error(ix.pos, f"index {ix.const_value} is out of range "
-                                       f"[{bt.lo}..{bt.lo + bt.length - 1}]")
+                        if (
+                            isinstance(ix.const_value, int)
+                            and not bt.lo <= ix.const_value < bt.lo + bt.length
+                        ):
+                            self.error(
+                                ix.pos,
+                                f"index {ix.const_value} is out of range [{bt.lo}..{bt.lo + bt.length - 1}]",
+                            )
                     elif isinstance(ix.const_value, str):
                         self.coerce(ix, T.CHAR)
                     t = bt.elem
                 elif isinstance(bt, T.OpenArray):
                     if it is not ERROR and not T.is_integer(it):
-                        self.error(ix.pos, f"type mismatch: index of type CARDINAL expected, found {type_name(it)}")
+                        self.error(
+                            ix.pos, f"type mismatch: index of type CARDINAL expected, found {type_name(it)}"
+                        )
                     t = bt.elem
                 else:
                     self.error(e.pos, f"indexing a value of type {type_name(t)}, not an array")
@@ -767,8 +795,10 @@ class Checker:
                 self.error(e.right.pos, f"IN needs a set on the right, found {type_name(rt)}")
                 return ERROR
             if st.base is not None and not self.assignable(st.base, lt, e.left):
-                self.error(e.left.pos, f"type mismatch: element of {type_name(st.base)} expected, found "
-                           f"{type_name(lt)}")
+                self.error(
+                    e.left.pos,
+                    f"type mismatch: element of {type_name(st.base)} expected, found {type_name(lt)}",
+                )
                 return ERROR
             if st.base is None and not T.is_integer(lt):
                 self.error(e.left.pos, f"type mismatch: element of BITSET expected, found {type_name(lt)}")
@@ -780,7 +810,9 @@ class Checker:
             return T.BOOLEAN
         common = self.expr_compatible(lt, rt)
         if common is None:
-            self.error(e.pos, f"type mismatch: operands of {op} have types {type_name(lt)} and {type_name(rt)}")
+            self.error(
+                e.pos, f"type mismatch: operands of {op} have types {type_name(lt)} and {type_name(rt)}"
+            )
             return ERROR
         if common is ERROR:
             return ERROR
@@ -892,8 +924,11 @@ class Checker:
                     continue
                 ok = self.assignable(st.base, pt, part) if st.base is not None else T.is_integer(pt)
                 if not ok:
-                    self.error(part.pos, f"type mismatch: set element of {type_name(st.base or T.CARDINAL)} "
-                               f"expected, found {type_name(pt)}")
+                    self.error(
+                        part.pos,
+                        f"type mismatch: set element of {type_name(st.base or T.CARDINAL)} "
+                        f"expected, found {type_name(pt)}",
+                    )
                     const = False
                     continue
                 self.coerce(part, st.base or T.CARDINAL)
@@ -929,8 +964,10 @@ class Checker:
                 self.error(node.pos, f"type transfer {sym.name}(...) takes one argument")
                 return ERROR
             at = self.value_expr(args[0])
-            if at is not ERROR and not (T.is_ordinal(at) or T.is_real(at)) or not (
-                T.is_ordinal(sym.type) or T.is_real(sym.type)
+            if (
+                at is not ERROR
+                and not (T.is_ordinal(at) or T.is_real(at))
+                or not (T.is_ordinal(sym.type) or T.is_real(sym.type))
             ):
                 if at is not ERROR:
                     self.error(node.pos, f"cannot convert {type_name(at)} to {type_name(sym.type)}")
@@ -955,16 +992,20 @@ class Checker:
             node.call_kind = "value"
         name = describe_expr(func)
         if len(args) != len(bt.params):
-            self.error(node.pos, f"{name} takes {len(bt.params)} argument{'s' if len(bt.params) != 1 else ''}, "
-                       f"found {len(args)}")
+            self.error(
+                node.pos,
+                f"{name} takes {len(bt.params)} argument{'s' if len(bt.params) != 1 else ''}, "
+                f"found {len(args)}",
+            )
             for a in args:
                 self.expr(a)
             return bt.result or ERROR
         infos: list[ArgInfo] = []
-        for i, (a, p) in enumerate(zip(args, bt.params)):
+        nerrors = len(self.errors)
+        for i, (a, p) in enumerate(zip(args, bt.params, strict=False)):
             self.argument(a, p, name, i + 1)
             infos.append(ArgInfo(type_name(a.type), a.const_value, a.const_value is not None))
-        if isinstance(sym, ProcSym) and sym.native_module:
+        if isinstance(sym, ProcSym) and sym.native_module and len(self.errors) == nerrors:
             check = self.natives[sym.native_module].checks.get(sym.name)
             if check is not None:
                 for idx, msg in check(infos):
@@ -989,16 +1030,22 @@ class Checker:
             self.mark_written(a, addressed=True)
             if isinstance(p.type, T.OpenArray):
                 if not self.open_array_ok(p.type, at):
-                    self.error(a.pos, f"type mismatch: {what} expects {type_name(p.type)}, found {type_name(at)}")
+                    self.error(
+                        a.pos, f"type mismatch: {what} expects {type_name(p.type)}, found {type_name(at)}"
+                    )
             elif isinstance(p.type, T.Opaque) and p.type.members:
                 if not self.assignable(p.type, at, a):
-                    self.error(a.pos, f"type mismatch: {what} expects {type_name(p.type)}, found {type_name(at)}")
+                    self.error(
+                        a.pos, f"type mismatch: {what} expects {type_name(p.type)}, found {type_name(at)}"
+                    )
             elif not self.same(p.type, at) and not (
                 # CARDINAL/INTEGER VAR parameters are interchangeable in gm2 only for identical types,
                 # but subranges of the same host are not: keep Modula-2's identity rule.
                 False
             ):
-                self.error(a.pos, f"type mismatch: {what} (VAR) expects {type_name(p.type)}, found {type_name(at)}")
+                self.error(
+                    a.pos, f"type mismatch: {what} (VAR) expects {type_name(p.type)}, found {type_name(at)}"
+                )
             return
         if isinstance(p.type, T.OpenArray):
             if not self.open_array_ok(p.type, at):
@@ -1008,6 +1055,9 @@ class Checker:
             psym = a.symbol
             if psym.level > 1:
                 self.error(a.pos, f"local procedure {psym.name} cannot be used as a value")
+                return
+            if psym.native_module:
+                self.error(a.pos, f"library procedure {psym.name} cannot be used as a value")
                 return
         if not self.assignable(p.type, at, a):
             self.error(a.pos, f"type mismatch: {what} expects {type_name(p.type)}, found {type_name(at)}")
@@ -1050,14 +1100,35 @@ class Checker:
                 sym.addressed = True
 
     def std_call(self, node: A.Node, name: str, args: list[A.Expr], want_value: bool) -> T.Type:
-        functions = {"ABS", "CAP", "CHR", "FLOAT", "HIGH", "MAX", "MIN", "ODD", "ORD", "TRUNC", "VAL",
-                     "SIZE", "TSIZE"}
+        functions = {
+            "ABS",
+            "CAP",
+            "CHR",
+            "FLOAT",
+            "HIGH",
+            "MAX",
+            "MIN",
+            "ODD",
+            "ORD",
+            "TRUNC",
+            "VAL",
+            "SIZE",
+            "TSIZE",
+        }
         if want_value and name not in functions:
             self.error(node.pos, f"{name} is a proper procedure and returns no value")
         if not want_value and name in functions:
             self.error(node.pos, f"the result of function {name} is not used")
-        counts = {"VAL": (2, 2), "INC": (1, 2), "DEC": (1, 2), "INCL": (2, 2), "EXCL": (2, 2), "HALT": (0, 1),
-                  "NEW": (1, 1), "DISPOSE": (1, 1)}
+        counts = {
+            "VAL": (2, 2),
+            "INC": (1, 2),
+            "DEC": (1, 2),
+            "INCL": (2, 2),
+            "EXCL": (2, 2),
+            "HALT": (0, 1),
+            "NEW": (1, 1),
+            "DISPOSE": (1, 1),
+        }
         lo, hi = counts.get(name, (1, 1))
         if not lo <= len(args) <= hi:
             want = str(lo) if lo == hi else f"{lo} or {hi}"
@@ -1109,7 +1180,9 @@ class Checker:
             t = self.value_expr(args[0])
             need = "ALLOCATE" if name == "NEW" else "DEALLOCATE"
             if self.scope.lookup(need) is None:
-                self.error(node.pos, f"{name} needs {need} imported from Storage (FROM Storage IMPORT {need})")
+                self.error(
+                    node.pos, f"{name} needs {need} imported from Storage (FROM Storage IMPORT {need})"
+                )
             if t is ERROR:
                 return ERROR
             if not isinstance(T.base_of(t), T.Pointer):
@@ -1124,15 +1197,19 @@ class Checker:
             t = self.value_expr(args[0])
             if t is not ERROR:
                 if not T.is_ordinal(t):
-                    self.error(args[0].pos, f"{name} needs a variable of an ordinal type, found {type_name(t)}")
+                    self.error(
+                        args[0].pos, f"{name} needs a variable of an ordinal type, found {type_name(t)}"
+                    )
                 elif not self.is_variable(args[0]):
                     self.error(args[0].pos, f"{name} needs a variable")
                 self.mark_written(args[0])
             if len(args) == 2:
                 st = self.value_expr(args[1])
                 if st is not ERROR and not T.is_integer(st):
-                    self.error(args[1].pos, f"type mismatch: {name} step must be a whole number, found "
-                               f"{type_name(st)}")
+                    self.error(
+                        args[1].pos,
+                        f"type mismatch: {name} step must be a whole number, found {type_name(st)}",
+                    )
             return ERROR
         if name in ("INCL", "EXCL"):
             t = self.value_expr(args[0])
@@ -1149,8 +1226,11 @@ class Checker:
             if (st.base is not None and not self.assignable(st.base, et, args[1])) or (
                 st.base is None and not T.is_integer(et)
             ):
-                self.error(args[1].pos, f"type mismatch: element of {type_name(st.base or T.CARDINAL)} expected, "
-                           f"found {type_name(et)}")
+                self.error(
+                    args[1].pos,
+                    f"type mismatch: element of {type_name(st.base or T.CARDINAL)} expected, "
+                    f"found {type_name(et)}",
+                )
                 return ERROR
             self.coerce(args[1], st.base or T.CARDINAL)
             return ERROR
@@ -1211,7 +1291,7 @@ class Checker:
             return WHOLE
         if name == "HIGH":
             if isinstance(bt, T.Array):
-                node.const_value = bt.lo + bt.length - 1
+                node.const_value = bt.length - 1  # gm2: the element count less one, whatever the bounds
                 return WHOLE
             if isinstance(bt, T.OpenArray):
                 return WHOLE
@@ -1344,7 +1424,9 @@ class Checker:
             self.error(e.pos, "CASE label must be a constant")
             return None
         if not self.assignable(t, lt, e) and self.expr_compatible(t, lt) is None:
-            self.error(e.pos, f"type mismatch: CASE label of type {type_name(t)} expected, found {type_name(lt)}")
+            self.error(
+                e.pos, f"type mismatch: CASE label of type {type_name(t)} expected, found {type_name(lt)}"
+            )
             return None
         self.coerce(e, T.CHAR if is_char_like(t) else t)
         v = e.const_value
@@ -1357,11 +1439,10 @@ class Checker:
             if not isinstance(sym, VarSym) or sym.native_module:
                 self.error(s.var.pos, f"FOR control variable {s.var.name} must be a variable")
                 vt = ERROR
-            elif sym.level != self.scope.level:
-                self.error(s.var.pos, f"FOR control variable {s.var.name} must be a local variable")
-                vt = ERROR
             elif not T.is_ordinal(vt):
-                self.error(s.var.pos, f"FOR control variable must be of an ordinal type, found {type_name(vt)}")
+                self.error(
+                    s.var.pos, f"FOR control variable must be of an ordinal type, found {type_name(vt)}"
+                )
                 vt = ERROR
             else:
                 sym.written = True
@@ -1369,8 +1450,10 @@ class Checker:
             pt = self.value_expr(part)
             if vt is not ERROR and pt is not ERROR:
                 if not self.assignable(vt, pt, part) and self.expr_compatible(vt, pt) is None:
-                    self.error(part.pos, f"type mismatch: FOR bound of type {type_name(vt)} expected, "
-                               f"found {type_name(pt)}")
+                    self.error(
+                        part.pos,
+                        f"type mismatch: FOR bound of type {type_name(vt)} expected, found {type_name(pt)}",
+                    )
                 else:
                     self.coerce(part, T.CHAR if is_char_like(vt) else vt)
         if s.step is not None:
@@ -1412,7 +1495,9 @@ class Checker:
         result = self.proc.type.result
         if result is None:
             if s.value is not None:
-                self.error(s.value.pos, f"procedure {self.proc.name} is not a function: RETURN takes no value")
+                self.error(
+                    s.value.pos, f"procedure {self.proc.name} is not a function: RETURN takes no value"
+                )
                 self.expr(s.value)
             return
         if s.value is None:
@@ -1445,8 +1530,14 @@ def type_name(t: T.Type | None) -> str:
 
 
 def describe_sym(sym: Symbol) -> str:
-    kinds = {TypeSym: "type", ModuleSym: "module", ProcSym: "procedure", StdProcSym: "standard procedure",
-             ConstSym: "constant", VarSym: "variable"}
+    kinds = {
+        TypeSym: "type",
+        ModuleSym: "module",
+        ProcSym: "procedure",
+        StdProcSym: "standard procedure",
+        ConstSym: "constant",
+        VarSym: "variable",
+    }
     return f"{kinds.get(type(sym), 'name')} {sym.name}"
 
 

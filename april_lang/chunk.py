@@ -37,7 +37,9 @@ class Code:
 
     def emit(self, op: str, a: Any = 0, b: Any = 0, pos: Pos | None = None) -> int:
         self.instrs.append((op, a, b))
-        self.positions.append(pos if pos is not None else (self.positions[-1] if self.positions else Pos(0, 0)))
+        self.positions.append(
+            pos if pos is not None else (self.positions[-1] if self.positions else Pos(0, 0))
+        )
         return len(self.instrs) - 1
 
     def patch(self, at: int, target: int) -> None:

@@ -73,10 +73,37 @@ class Compiler:
         body.nslots = self.info.scope.nvars
         return self.prog
 
+    def add_procs(self, procs: list[ProcSym]) -> None:
+        """Compile procedures declared after the module was first compiled (the REPL)."""
+        for p in procs:
+            self.proc_index[id(p)] = len(self.prog.codes)
+            self.prog.codes.append(Code(p.qualname, p.level))
+        for p in procs:
+            self.proc(p)
+
+    def add_body(self, stmts: list[A.Stmt], name: str) -> int:
+        """Compile statements as a new module-level body (one REPL input); returns its code index."""
+        code = Code(name, 0)
+        self.prog.codes.append(code)
+        self.code = code
+        self.code_result = None
+        self.loop_exits = []
+        self.statements(stmts)
+        self.emit("RETURN")
+        code.nslots = self.info.scope.nvars
+        self.prog.global_inits.update(self.inits(self.info.scope, self.prog.nglobals))
+        self.prog.nglobals = self.info.scope.nvars
+        return len(self.prog.codes) - 1
+
     def inits(self, scope: Any, first: int) -> dict[int, tuple[str, Any]]:
         result: dict[int, tuple[str, Any]] = {}
         for sym in scope.symbols.values():
-            if isinstance(sym, VarSym) and not sym.is_param and sym.level == scope.level and sym.index >= first:
+            if (
+                isinstance(sym, VarSym)
+                and not sym.is_param
+                and sym.level == scope.level
+                and sym.index >= first
+            ):
                 result[sym.index] = self.init_of(sym.type)
         return result
 
@@ -101,9 +128,13 @@ class Compiler:
             code.params.append(("aggref" if agg else "ref") if prm.is_var else ("agg" if agg else "val"))
         code.nslots = scope.nvars
         code.addressed = {
-            s.index for s in scope.symbols.values() if isinstance(s, VarSym) and s.addressed and s.level == p.level
+            s.index
+            for s in scope.symbols.values()
+            if isinstance(s, VarSym) and s.addressed and s.level == p.level
         }
-        code.has_nested = any(isinstance(s, ProcSym) and s.level == p.level + 1 for s in scope.symbols.values())
+        code.has_nested = any(
+            isinstance(s, ProcSym) and s.level == p.level + 1 for s in scope.symbols.values()
+        )
         code.local_inits = self.inits(scope, 0)
         for s in scope.symbols.values():
             if isinstance(s, VarSym) and s.is_param and not s.is_var_param and T.is_aggregate(s.type):
@@ -263,8 +294,11 @@ class Compiler:
         tt = target.type
         if T.is_aggregate(tt):
             self.designator(target)
-            if isinstance(value.type, T.StringType) or (T.char_array_length(T.base_of(tt)) and value.const_value
-                                                       is not None and isinstance(value.const_value, str)):
+            if isinstance(value.type, T.StringType) or (
+                T.char_array_length(T.base_of(tt))
+                and value.const_value is not None
+                and isinstance(value.const_value, str)
+            ):
                 self.const(value.const_value)
                 self.emit("COPY_STR", pos=target.pos)
             else:
@@ -315,7 +349,11 @@ class Compiler:
             if isinstance(v, str):
                 if len(v) == 1 and not isinstance(e.type, T.StringType):
                     v = ord(v)
-                elif isinstance(e.type, T.StringType) and e.type.length == 1 and T.base_of(e.type) is not T.CHAR:
+                elif (
+                    isinstance(e.type, T.StringType)
+                    and e.type.length == 1
+                    and T.base_of(e.type) is not T.CHAR
+                ):
                     pass
             if isinstance(v, str):
                 self.emit("STR_ARG", self.prog.constant(v))
@@ -363,8 +401,16 @@ class Compiler:
         self.expr(e.right)
         t = getattr(e, "operand_type", e.left.type)
         if isinstance(T.base_of(t), T.SetType):
-            ops = {"+": "SET_OR", "-": "SET_DIFF", "*": "SET_AND", "/": "SET_XOR", "<=": "SET_LE", ">=": "SET_GE",
-                   "=": "EQ", "#": "NE"}
+            ops = {
+                "+": "SET_OR",
+                "-": "SET_DIFF",
+                "*": "SET_AND",
+                "/": "SET_XOR",
+                "<=": "SET_LE",
+                ">=": "SET_GE",
+                "=": "EQ",
+                "#": "NE",
+            }
             self.emit(ops[op], pos=e.pos)
             return
         if op in CMP_OPS:
@@ -418,7 +464,7 @@ class Compiler:
             self.designator(func)
         argc = 0
         native = kind == "native"
-        for a, p in zip(args, ptype.params):
+        for a, p in zip(args, ptype.params, strict=False):
             argc += self.argument(a, p, native)
         self.pos = node.pos
         if kind == "proc":
@@ -547,12 +593,18 @@ class Compiler:
                 self.emit("STORE_REF", pos=pos)
             return
         if name in ("NEW", "DISPOSE"):
-            self.reference(args[0])
+            simple = self.simple_var(args[0])
+            if simple is None:
+                self.reference(args[0])
             if name == "NEW":
                 target = T.base_of(args[0].type).target
                 self.emit("NEW", self.shape_const(target), pos=pos)
             else:
                 self.emit("DISPOSE", pos=pos)
+            if simple is not None:
+                self.store_var(simple)
+            else:
+                self.emit("STORE_REF", pos=pos)
             return
         if name == "HALT":
             self.emit("HALT", pos=pos)

@@ -1,8 +1,8 @@
 """Compile and run helpers: the path from source text to a finished run, used by the CLI and tests.
 
-    compile_source(source, filename) -> Program      raises CompileErrors
-    run_program(program, ctx)                        raises AprilRuntimeError
-    run_source(source, ...)                          both, for tests: returns a RunResult
+compile_source(source, filename) -> Program      raises CompileErrors
+run_program(program, ctx)                        raises AprilRuntimeError
+run_source(source, ...)                          both, for tests: returns a RunResult
 """
 
 from __future__ import annotations
@@ -46,14 +46,17 @@ def parse(source: str, filename: str) -> Any:
     return parse_module(source, filename)
 
 
-def compile_source(source: str, filename: str = "<input>",
-                   natives: dict[str, NativeModule] | None = None) -> Program:
+def compile_source(
+    source: str, filename: str = "<input>", natives: dict[str, NativeModule] | None = None
+) -> Program:
     tree = parse(source, filename)
     info = Checker(natives).check_module(tree)
     return compile_program(tree, info, filename, source)
 
 
-def check_source(source: str, filename: str = "<input>", natives: dict[str, NativeModule] | None = None) -> None:
+def check_source(
+    source: str, filename: str = "<input>", natives: dict[str, NativeModule] | None = None
+) -> None:
     tree = parse(source, filename)
     Checker(natives).check_module(tree)
 
@@ -116,8 +119,13 @@ class RunResult:
     extra: dict[str, Any] = field(default_factory=dict)
 
 
-def run_source(source: str, filename: str = "<input>", stdin: str = "",
-               options: RunOptions | None = None, natives: dict[str, NativeModule] | None = None) -> RunResult:
+def run_source(
+    source: str,
+    filename: str = "<input>",
+    stdin: str = "",
+    options: RunOptions | None = None,
+    natives: dict[str, NativeModule] | None = None,
+) -> RunResult:
     """Compile and run in-process, capturing output; the exit status is what `april run` would give."""
     out_stream, err = io.StringIO(), io.StringIO()
     try:
@@ -149,3 +157,139 @@ def run_source(source: str, filename: str = "<input>", stdin: str = "",
 
 def stdout_output() -> Output:
     return Output(sys.stdout)
+
+
+class ReplSession:
+    """An interactive session: each input (imports, declarations, statements) extends one module.
+
+    Declarations persist from input to input; statements run at once against the same
+    globals and the same native context (so the same robot). An error, compile-time or
+    run-time, is reported and the session goes on. The REPL front end (cli) and tests
+    drive it through feed()."""
+
+    def __init__(self, out: TextIO, err: TextIO, stdin: TextIO | None = None, options: RunOptions | None = None,
+                 natives: dict[str, NativeModule] | None = None):
+        from april_lang.compiler import Compiler
+
+        self.out = Output(out)
+        self.err = err
+        self.checker = Checker(natives)
+        self.info = self.checker.begin_session("REPL")
+        self.compiler = Compiler(self.info, "<repl>", "")
+        self.prog = self.compiler.prog
+        self.prog.codes.append(Compiler_empty_body())
+        self.ctx = make_context(self.out, stdin or io.StringIO(""), options)
+        self.machine: Machine | None = None
+        self.nprocs = 0
+        self.count = 0
+
+    def feed(self, text: str) -> int:
+        """Check, compile and run one input; returns the exit status it would have as a program."""
+        from april_lang import ast as A
+        from april_lang.parser import parse_repl
+
+        self.count += 1
+        name = f"<input {self.count}>"
+        try:
+            items = parse_repl(text)
+        except CompileErrors as e:
+            return self.compile_errors(name, text, e)
+        chk = self.checker
+        chk.errors = []
+        imports = [i for i in items if isinstance(i, A.Import)]
+        decls = [i for i in items if isinstance(i, A.Decl)]
+        stmts = [i for i in items if isinstance(i, A.Stmt)]
+        for imp in imports:
+            chk.import_(imp)
+        chk.declarations(decls)
+        chk.statements(stmts)
+        if chk.errors:
+            return self.compile_errors(name, text, CompileErrors(chk.errors))
+        self.prog.modules.update(self.info.natives)
+        self.compiler.add_procs(self.info.procs[self.nprocs:])
+        self.nprocs = len(self.info.procs)
+        self.prog.source = text
+        index = self.compiler.add_body(stmts, name)
+        if self.machine is None:
+            self.machine = Machine(self.prog, self.ctx)
+        else:
+            self.machine.sync()
+        from april_lang.vm import run_guarded
+
+        try:
+            run_guarded(self.machine.namespace[f"P{index}"], name)
+        except InternalError as e:
+            self.out.flush()
+            self.err.write(format_runtime_error("<repl>", text, e.error))
+            return e.error.exit_status
+        except AprilRuntimeError as e:
+            self.out.flush()
+            self.err.write(format_runtime_error("<repl>", text, e))
+            return e.exit_status
+        finally:
+            self.out.flush()
+        return EXIT_OK
+
+    def compile_errors(self, name: str, text: str, e: CompileErrors) -> int:
+        self.out.flush()
+        for d in e.diagnostics:
+            self.err.write(format_compile_error("<repl>", text, d))
+        return EXIT_COMPILE
+
+
+def Compiler_empty_body() -> Any:  # noqa: N802 -- a factory named for what it makes
+    from april_lang.chunk import Code
+
+    code = Code("REPL", 0)
+    code.emit("RETURN")
+    return code
+
+
+PROMPT, MORE = "april> ", "  ...> "
+
+
+def run_repl(stdin: TextIO, out: TextIO, err: TextIO) -> int:
+    """A minimal line loop: an input ends at a line that ends with ';' or '.' or is empty,
+    or when it parses as it is. Ctrl-D ends the session."""
+    interactive = hasattr(stdin, "isatty") and stdin.isatty()
+    session = ReplSession(out, err, stdin)
+    buffer: list[str] = []
+    while True:
+        if interactive:
+            out.write(MORE if buffer else PROMPT)
+            out.flush()
+        try:
+            line = stdin.readline()
+        except KeyboardInterrupt:
+            buffer = []
+            out.write("\n")
+            continue
+        if not line:
+            if buffer:
+                session.feed("".join(buffer))
+            return EXIT_OK
+        buffer.append(line)
+        text = "".join(buffer)
+        if text.strip() and not complete(text):
+            continue
+        buffer = []
+        if text.strip():
+            try:
+                session.feed(text)
+            except KeyboardInterrupt:
+                err.write("interrupted\n")
+
+
+def complete(text: str) -> bool:
+    """Whether an input looks finished: block keywords balanced with END, ending in ';' or not."""
+    import re
+
+    words = re.findall(r"[A-Za-z_][A-Za-z0-9_]*", re.sub(r"\"[^\"]*\"|'[^']*'", "", text))
+    opens = sum(w in ("IF", "WHILE", "FOR", "LOOP", "CASE", "WITH", "RECORD", "BEGIN") for w in words)
+    closes = sum(w in ("END", "UNTIL") for w in words)
+    opens += sum(w == "REPEAT" for w in words)
+    procs = sum(w == "PROCEDURE" for w in words)
+    # a procedure declaration needs its own END (its BEGIN, if any, shares it)
+    begins = sum(w == "BEGIN" for w in words)
+    opens += max(0, procs - begins)
+    return closes >= opens

@@ -29,6 +29,10 @@ class Diagnostic:
 class CompileErrors(Exception):
     """One or more compile errors of one source file, in source order."""
 
+    # Set by the parser when the input merely ended too soon (an open IF, PROCEDURE,
+    # comment or string): the REPL then reads another line instead of reporting.
+    incomplete: bool = False
+
     def __init__(self, diagnostics: list[Diagnostic]):
         super().__init__("; ".join(f"{d.pos}: {d.message}" for d in diagnostics))
         self.diagnostics = sorted(diagnostics, key=lambda d: (d.pos.line, d.pos.col))
@@ -79,5 +83,8 @@ def format_runtime_error(filename: str, source: str, err: AprilRuntimeError) -> 
     text = f"{filename}:{err.pos.line}:{err.pos.col}: runtime error: {err.message}\n"
     text += source_excerpt(source, err.pos)
     for site in err.chain:
+        if site.proc.startswith("..."):
+            text += f"  {site.proc}\n"  # an abbreviated stretch of a deep chain
+            continue
         text += f"  in {site.proc} at {filename}:{site.pos.line}:{site.pos.col}\n"
     return text

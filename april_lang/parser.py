@@ -4,6 +4,10 @@
     parse_definition(source, filename)  a definition module
     parse_repl(source)                  the items of one interactive input
 
+Each returns the AST (april_lang/ast.py) or raises CompileErrors, whatever the
+input.  (filename is accepted for symmetry with the other passes; diagnostics
+carry positions only, the caller names the file when it prints them.)
+
 Comments are blanked by the scanner pre-pass; one lark LALR(1) parser over
 grammar/modula2.lark then lexes and parses, and builds the AST while it parses:
 the methods of _Builder are its reduction callbacks, so no parse tree is made.
@@ -11,15 +15,18 @@ The parser is built once per process; lark caches its tables on disk, so a
 process start does not recompute them.
 
 Every failure is a CompileErrors (errors.py).  A syntax error is described the
-way a compiler would ("missing ';'"), the parser recovers -- by inserting the
-missing token, or else by skipping tokens -- and later errors are reported only
-once the parser has accepted a few tokens again, so no cascade follows.
+way a compiler would ("missing ';'"), then the parser repairs the parse -- by
+inserting the missing token, dropping the last symbols parsed, or skipping or
+replacing the token -- but only with a repair after which the next tokens of the
+input parse; if none does, it stops.  Errors on the line of the last one, or a
+token or two after it, are not reported.  So no cascade follows the first error.
 """
 
 from __future__ import annotations
 
 import functools
 import re
+from copy import copy
 from itertools import islice
 from typing import Any, NamedTuple
 
@@ -28,7 +35,7 @@ from lark.parsers.lalr_analysis import Shift
 
 from april_lang import ast
 from april_lang.errors import CompileErrors, Diagnostic
-from april_lang.scanner import blank_comments, position
+from april_lang.scanner import Cleaned, blank_comments, position
 
 Item = ast.Import | ast.Decl | ast.Stmt
 
@@ -70,6 +77,7 @@ def _lark() -> Lark:
 
 
 def _parse(source: str, start: str) -> Any:
+    """Scan, parse from the start symbol, check END names and nesting; raise on any error."""
     cleaned = blank_comments(source)
     errors = _SyntaxErrors(cleaned.text)
     result = None
@@ -79,21 +87,24 @@ def _parse(source: str, start: str) -> Any:
         errors.stop(failure)
     except _NodeError as failure:
         errors.add(failure.pos, failure.message)
-    diagnostics = list(cleaned.errors)
-    if cleaned.errors:  # what the parser saw after a broken comment or string is noise
-        first = (cleaned.errors[0].pos.line, cleaned.errors[0].pos.col)
-        diagnostics += [
-            d for d in errors.diagnostics if (d.pos.line, d.pos.col) < first and d is not errors.at_end
-        ]
-    else:
-        diagnostics += errors.diagnostics
+    diagnostics = _lexical_then_syntax(cleaned, errors)
     if result is not None and not diagnostics:
-        diagnostics = _end_name_errors(result)
+        diagnostics = _end_name_errors(result) or _nesting_errors(result)
     if diagnostics:
         failure = CompileErrors(diagnostics)
         failure.incomplete = cleaned.incomplete if cleaned.errors else errors.first_at_end
         raise failure
     return result
+
+
+def _lexical_then_syntax(cleaned: Cleaned, errors: _SyntaxErrors) -> list[Diagnostic]:
+    """The scanner's errors and the parser's, less what the parser saw after a broken
+    comment or string: that is noise (the input ending inside a comment, say)."""
+    if not cleaned.errors:
+        return errors.diagnostics
+    first = (cleaned.errors[0].pos.line, cleaned.errors[0].pos.col)
+    earlier = [d for d in errors.diagnostics if (d.pos.line, d.pos.col) < first and d is not errors.at_end]
+    return cleaned.errors + earlier
 
 
 class _NodeError(Exception):
@@ -108,11 +119,14 @@ class _NodeError(Exception):
 # ---------------------------------------------------------------- syntax errors
 
 MAX_ERRORS = 20
+MAX_NESTING = 200  # nodes, counted from the root of the tree
 # After an error, the next one is reported only when the parser has accepted at
 # least this many tokens in between: errors closer than that are its echoes.
 QUIET_TOKENS = 3
-# Recovery may discard at most this many of the symbols parsed last.
+# Recovery may discard at most this many of the symbols parsed last...
 MAX_POPPED = 6
+# ...and is sound when the parser then accepts this many more tokens of the input.
+SOUND_TOKENS = 6
 # Good enough to count tokens between two errors (the lark lexer is slow to restart).
 _ROUGH_TOKEN = re.compile(r"""[A-Za-z0-9_]+(\.[0-9]+)?|'[^'\n]*'|"[^"\n]*"|:=|\.\.|<=|>=|<>|\S""")
 
@@ -123,6 +137,15 @@ DECLARATION_STARTS = {"CONST", "TYPE", "VAR", "PROCEDURE", "BEGIN", "FROM", "IMP
 CONNECTIVES = ("THEN", "DO", "OF", "TO")
 CLOSERS = ("RPAR", "RBRACK", "RBRACE")
 TERMINATORS = {"SEMICOLON", "END", "ELSE", "ELSIF", "UNTIL", "BAR", "THEN", "DO", "OF"}
+# Terminals a repair never inserts: each opens a construct whose end would then be missing.
+OPENERS = {"CASE", "IF", "WHILE", "REPEAT", "FOR", "WITH", "LOOP", "RECORD", "BEGIN", "PROCEDURE", "MODULE"}
+OPENERS |= {"DEFINITION", "IMPLEMENTATION", "ARRAY", "SET", "POINTER", "CONST", "TYPE", "VAR"}
+OPENERS |= {"FROM", "IMPORT", "EXPORT", "LPAR", "LBRACK", "LBRACE"}
+# Symbols a repair never drops: the parser would forget the block (or statement) it is in.
+BLOCK_MARKS = {"BEGIN", "END", "PROCEDURE", "MODULE", "IF", "CASE", "WHILE", "REPEAT", "FOR", "WITH"}
+BLOCK_MARKS |= {"LOOP", "RECORD", "THEN", "DO", "OF", "ELSE", "ELSIF", "BAR", "UNTIL"}
+# The text of an inserted literal.
+PLACEHOLDERS = {"DECIMAL": "0", "OCTAL": "0B", "HEX": "0H", "CHARCODE": "0C", "REAL": "0.0", "STRING": "''"}
 TERMINAL_WORDS = {
     "IDENT": "identifier",
     "DECIMAL": "number",
@@ -135,8 +158,22 @@ TERMINAL_WORDS = {
 }
 
 
+class _Repair(NamedTuple):
+    """A change to the parse at an error: drop the last `popped` symbols parsed, then
+    read the `inserted` terminals, then the offending token unless `skip`."""
+
+    popped: int
+    inserted: tuple[str, ...]
+    skip: bool = False
+
+
 class _SyntaxErrors:
-    """The parser's on_error handler: describes each error and recovers from it."""
+    """The parser's on_error handler: describes each error and repairs the parse.
+
+    A repair is used only when the parser then accepts the next few tokens of the
+    input; when no repair passes that test the parse stops, since anything reported
+    after it would be noise.
+    """
 
     def __init__(self, text: str):
         self.text = text
@@ -150,28 +187,51 @@ class _SyntaxErrors:
         self.diagnostics.append(Diagnostic(pos, message))
 
     def recover(self, error: UnexpectedInput) -> bool:
-        """Record error; True to go on parsing (lark then skips the offending token)."""
+        """Record error and repair the parse; True to go on parsing.
+
+        (After an illegal character lark skips it; after a repair it reads on.)
+        """
         self._last = error
-        if isinstance(error, UnexpectedCharacters):
-            offset = error.pos_in_stream
-            self._record(offset, offset + 1, _illegal_character(error.char))
-            return len(self.diagnostics) < MAX_ERRORS
-        token = error.token
-        if token.type == "$END":
-            self._record_end(error)
+        preferred = self._note(error)
+        if len(self.diagnostics) >= MAX_ERRORS:
             return False
-        message, missing = self._describe(error)
-        self._record(token.start_pos, token.end_pos, message)
-        if missing is not None:
-            self._insert(error, missing)
-        else:
-            self._resynchronize(error)
-        return len(self.diagnostics) < MAX_ERRORS
+        if isinstance(error, UnexpectedCharacters):
+            return True
+        if error.token.type == "$END":
+            return False
+        repair = _first_sound_repair(error, preferred)
+        if repair is None:
+            return False
+        _apply(error, repair)
+        return True
 
     def stop(self, error: UnexpectedInput) -> None:
         """The parse ended with error (unrecovered, or too many errors)."""
         if error is not self._last:
-            self.recover(error)
+            self._note(error)
+
+    def _note(self, error: UnexpectedInput) -> _Repair | None:
+        """Record the diagnostic of error; return the repair its message suggests."""
+        if isinstance(error, UnexpectedCharacters):
+            offset = error.pos_in_stream
+            self._record(offset, offset + 1, _illegal_character(error.char))
+            return None
+        if not isinstance(error, UnexpectedToken) or error.token.type == "$END":
+            self._record_end(error)
+            return None
+        if error.interactive_parser is None:  # raised outside lark's parse loop: no state to study
+            self._record(error.token.start_pos, error.token.end_pos, f"unexpected {_shown(error.token)}")
+            return None
+        word = _lower_case_reserved_word(error)
+        if word is not None:
+            message = f"unexpected '{word}': reserved words are upper case, write '{word.upper()}'"
+            self._record(word.start_pos, word.end_pos, message)
+            if word is error.token:
+                return _Repair(0, (word.upper(),), skip=True)
+            return _Repair(1, (word.upper(),))
+        message, missing = self._describe(error)
+        self._record(error.token.start_pos, error.token.end_pos, message)
+        return None if missing is None else _Repair(0, tuple(missing))
 
     def _record(self, start: int, end: int, message: str) -> None:
         echo = self._is_echo(start)
@@ -179,7 +239,7 @@ class _SyntaxErrors:
         if not echo:
             self.add(position(self.text, start), message)
 
-    def _record_end(self, error: UnexpectedToken) -> None:
+    def _record_end(self, error: UnexpectedInput) -> None:
         end = len(self.text.rstrip())
         if not self.diagnostics:
             self.first_at_end = True
@@ -189,23 +249,33 @@ class _SyntaxErrors:
         self.diagnostics.append(self.at_end)
 
     def _is_echo(self, offset: int) -> bool:
-        """Whether an error at offset follows the last one too closely to be news."""
+        """Whether an error at offset follows the last one too closely to be news:
+        on the same line, or less than QUIET_TOKENS tokens after it."""
         if self._last_end < 0:
             return False
-        if offset < self._last_end:
+        if offset < self._last_end or position(self.text, offset).line == self.diagnostics[-1].pos.line:
             return True
         between = _ROUGH_TOKEN.finditer(self.text, self._last_end, offset)
         return sum(1 for _ in islice(between, QUIET_TOKENS)) < QUIET_TOKENS
 
-    def _describe(self, error: UnexpectedToken) -> tuple[str, str | None]:
-        """The message for an unexpected token, and a terminal whose insertion recovers."""
-        token, expected = error.token, error.expected
+    def _describe(self, error: UnexpectedToken) -> tuple[str, list[str] | None]:
+        """The message for an unexpected token, and terminals whose insertion recovers."""
+        token = error.token
         state = error.interactive_parser.parser_state
+        conf = state.parse_conf
+        expected = _expected(error)
         after = state.value_stack[-1] if state.value_stack else None
         shown = _shown(token)
+        if _glued_to_number(after, token):
+            return f"malformed number '{after}{token}'", None
         for missing, guess in self._guesses(token, expected, after):
-            if guess and _accepts(state.parse_conf.states, state.state_stack, [missing, token.type]):
-                return f"missing {_spelling(missing)}", missing
+            if not guess:
+                continue
+            for insertion in _insertions(missing):
+                if _accepts(conf, state.state_stack, [*insertion, token.type]):
+                    return f"missing {_spelling(missing)}", insertion
+        if token.type == "MODULE":
+            return "local modules (a MODULE inside a module) are not supported", None
         if "ASSIGN" in expected and "LPAR" in expected:
             return f"expected ':=' or '(' after a designator, found {shown}", None
         if expected == {"$END"}:
@@ -221,40 +291,127 @@ class _SyntaxErrors:
         kind = token.type
         starts_item = kind in STATEMENT_STARTS or kind in DECLARATION_STARTS
         # `IF ... END P`: that END closed the IF, so the procedure's END is missing.
-        ended = isinstance(after, Token) and after.type == "END"
-        yield "END", ended and kind == "IDENT" and "IDENT" not in expected
+        end_name = isinstance(after, Token) and after.type == "END" and after.line == token.line
+        yield "END", end_name and kind == "IDENT" and "IDENT" not in expected
+        yield "END", "END" in expected and kind in DECLARATION_STARTS
         yield "SEMICOLON", "SEMICOLON" in expected and starts_item
         for word in CONNECTIVES:
             yield word, word in expected and (kind in STATEMENT_STARTS or kind in LITERALS)
         for closer in CLOSERS:
             yield closer, closer in expected and kind in TERMINATORS
+        yield "BAR", "BAR" in expected and kind in LITERALS  # CASE x OF 1: ... ; 2: ...
 
-    def _insert(self, error: UnexpectedToken, missing: str) -> None:
-        parser = error.interactive_parser
-        parser.feed_token(Token.new_borrow_pos(missing, _spelling(missing).strip("'"), error.token))
+
+def _expected(error: UnexpectedToken) -> set[str]:
+    """The terminals the parser can shift where the error is.
+
+    (LALR merges states, so some of those lark lists fail after a reduction or two.)
+    """
+    state = error.interactive_parser.parser_state
+    return {kind for kind in error.expected if _accepts(state.parse_conf, state.state_stack, [kind])}
+
+
+def _first_sound_repair(error: UnexpectedToken, preferred: _Repair | None) -> _Repair | None:
+    """The first candidate repair after which the parser accepts the next tokens."""
+    state = error.interactive_parser.parser_state
+    ahead = _lookahead(error, SOUND_TOKENS)
+    for repair in _candidate_repairs(error, preferred):
+        stack = state.state_stack[: len(state.state_stack) - repair.popped]
+        kinds = [*repair.inserted, *([] if repair.skip else [error.token.type]), *ahead]
+        if _accepts(state.parse_conf, stack, kinds):
+            return repair
+    return None
+
+
+def _candidate_repairs(error: UnexpectedToken, preferred: _Repair | None):
+    """Repairs to try, the likeliest first: the message's, then the classic ones."""
+    if preferred is not None:
+        yield preferred
+    values = error.interactive_parser.parser_state.value_stack
+    for popped in range(1, min(MAX_POPPED, len(values)) + 1):
+        if _opens_block(values[-popped]):
+            break  # dropping it would make the parser forget a procedure, IF, ...
+        yield _Repair(popped, ())  # `a := b + ;`: drop the `+`
+    yield _Repair(0, (), skip=True)  # drop the token
+    # Inserting what opens a construct would make the parser expect its end.
+    fillers = sorted(_expected(error) - OPENERS - {"$END"})
+    yield from (_Repair(0, (kind,)) for kind in fillers)  # insert a terminal
+    yield from (_Repair(0, (kind,), skip=True) for kind in fillers)  # replace the token
+
+
+def _opens_block(value: Any) -> bool:
+    """Whether a parsed symbol opens or structures a block that an END closes."""
+    if isinstance(value, Token):
+        return value.type in BLOCK_MARKS
+    return isinstance(value, ast.ProcHeading)
+
+
+def _lookahead(error: UnexpectedToken, count: int) -> list[str]:
+    """The kinds of the (at most count) tokens after the offending one; $END if the input ends."""
+    thread = copy(error.interactive_parser.lexer_thread)
+    kinds: list[str] = []
+    try:
+        for token in thread.lex(error.interactive_parser.parser_state):
+            kinds.append(token.type)
+            if len(kinds) == count:
+                return kinds
+    except UnexpectedCharacters:  # an error of its own, ahead
+        return kinds
+    return [*kinds, "$END"]
+
+
+def _apply(error: UnexpectedToken, repair: _Repair) -> None:
+    parser = error.interactive_parser
+    state = parser.parser_state
+    if repair.popped:
+        del state.state_stack[-repair.popped :]
+        del state.value_stack[-repair.popped :]
+    for kind in repair.inserted:
+        parser.feed_token(Token.new_borrow_pos(kind, _placeholder(kind, state.value_stack), error.token))
+    if not repair.skip:
         parser.feed_token(error.token)
 
-    @staticmethod
-    def _resynchronize(error: UnexpectedToken) -> None:
-        """Drop the last few symbols parsed if then the token fits (`a := b + ;` goes on at ';').
 
-        Otherwise the token is dropped (lark skips it when recover returns True).
-        """
-        state = error.interactive_parser.parser_state
-        for depth in range(1, min(MAX_POPPED, len(state.value_stack)) + 1):
-            if _accepts(state.parse_conf.states, state.state_stack[:-depth], [error.token.type]):
-                del state.state_stack[-depth:]
-                del state.value_stack[-depth:]
-                error.interactive_parser.feed_token(error.token)
-                return
+def _placeholder(kind: str, values: list) -> str:
+    """The text of an inserted token (the AST of a broken input is thrown away anyway)."""
+    if kind == "IDENT":  # `END P;` inserted: the name of the procedure being parsed
+        return _open_procedure_name(values)
+    return PLACEHOLDERS.get(kind) or _spelling(kind).strip("'")
 
 
-def _accepts(table: dict, state_stack: list, kinds: list[str]) -> bool:
-    """Whether the LALR automaton would shift tokens of these kinds in turn.
+def _glued_to_number(before: Any, token: Token) -> bool:
+    """`0ffH`, `19B`, `1.5e3`: a number the lexer read as a shorter number and a name."""
+    return (
+        isinstance(before, Token)
+        and before.type in LITERALS
+        and before.type != "STRING"
+        and token.type == "IDENT"
+        and before.end_pos == token.start_pos
+    )
 
-    Runs the parse table on a copy of the state stack only, so no callback runs.
+
+def _insertions(missing: str):
+    """The token sequences that may be missing where missing is, shortest first."""
+    yield [missing]
+    yield [missing, "SEMICOLON"]  # `RECORD ... VAR`: the record's END and the ';' after it
+    if missing == "END":
+        yield ["END", "IDENT", "SEMICOLON"]  # `PROCEDURE P ... PROCEDURE Q`: END P; is missing
+
+
+def _open_procedure_name(values: list) -> str:
+    for value in reversed(values):
+        if isinstance(value, ast.ProcHeading):
+            return value.name.name
+    return "_"
+
+
+def _accepts(conf: Any, state_stack: list, kinds: list[str]) -> bool:
+    """Whether the LALR automaton would shift tokens of these kinds in turn ($END: accept).
+
+    Runs the parse table (conf, lark's ParseConf) on a copy of the state stack only,
+    so no callback runs.
     """
-    stack = list(state_stack)
+    table, stack = conf.states, list(state_stack)
     for kind in kinds:
         while True:
             action = table[stack[-1]].get(kind)
@@ -267,7 +424,39 @@ def _accepts(table: dict, state_stack: list, kinds: list[str]) -> bool:
             if arg.expansion:
                 del stack[-len(arg.expansion) :]
             stack.append(table[stack[-1]][arg.origin.name][1])
+            if kind == "$END" and stack[-1] == conf.end_state:
+                break
     return True
+
+
+def _lower_case_reserved_word(error: UnexpectedToken) -> Token | None:
+    """The identifier at or just before the error that, in upper case, repairs the parse.
+
+    `if x > 0 THEN`: the parse fails at x, but the mistake is `if`.
+    """
+    state, token = error.interactive_parser.parser_state, error.token
+    conf, stack = state.parse_conf, state.state_stack
+    if _is_reserved_in_lower_case(token) and _accepts(conf, stack, [token.upper()]):
+        return token
+    before = state.value_stack[-1] if state.value_stack else None
+    if _is_reserved_in_lower_case(before) and _accepts(conf, stack[:-1], [before.upper(), token.type]):
+        return before
+    return None
+
+
+def _is_reserved_in_lower_case(value: Any) -> bool:
+    return (
+        isinstance(value, Token)
+        and value.type == "IDENT"
+        and value != value.upper()
+        and value.upper() in _reserved_words()
+    )
+
+
+@functools.cache
+def _reserved_words() -> frozenset[str]:
+    terminals = _lark().terminals
+    return frozenset(t.name for t in terminals if t.name.isalpha() and t.pattern.value == t.name)
 
 
 def _describe_end(expected: set[str]) -> str:
@@ -316,6 +505,32 @@ def _end_name_errors(unit: Any) -> list[Diagnostic]:
                 _check_end_name(decl.heading.name, decl.end_name, errors)
                 pending.append(decl.decls)
     return errors
+
+
+def _nesting_errors(unit: Any) -> list[Diagnostic]:
+    """An error if the tree is deeper than MAX_NESTING nodes.
+
+    The checker and compiler walk the tree recursively; this bound keeps them far from
+    Python's recursion limit (no real program nests 100 deep; fuzzers and generators do).
+    """
+    pending = [(unit, 0)]
+    while pending:
+        value, depth = pending.pop()
+        if isinstance(value, ast.Node):
+            if depth > MAX_NESTING:
+                return [Diagnostic(value.pos, f"nesting too deep (more than {MAX_NESTING} levels)")]
+            depth += 1
+            for child in vars(value).values():
+                if isinstance(child, _BRANCHES):
+                    pending.append((child, depth))
+        else:  # a list or tuple of nodes (and of lists and tuples)
+            for item in value:
+                if isinstance(item, _BRANCHES):
+                    pending.append((item, depth))
+    return []
+
+
+_BRANCHES = (ast.Node, list, tuple)
 
 
 def _check_end_name(name: ast.Ident, end: ast.Ident, errors: list[Diagnostic]) -> None:

@@ -119,7 +119,7 @@ def deep_copy(shape: Any, v: list) -> list:
         if inner is None:
             return v[:]
         return [deep_copy(inner, e) for e in v]
-    return [e if s is None else deep_copy(s, e) for s, e in zip(inner, v)]
+    return [e if s is None else deep_copy(s, e) for s, e in zip(inner, v, strict=False)]
 
 
 def is_flat(shape: Any) -> bool:
@@ -366,7 +366,9 @@ class Translator:
                 copy = f"v{slot}[:]" if is_flat(shape) else f"deep_copy(K[{k}][0], v{slot})"
                 self.line(f"v{slot} = {copy}")
             if slot in code.addressed:
-                self.line(f"L[{slot + 1}] = (c{slot}, x{slot})" if kind == "ref" else f"L[{slot + 1}] = v{slot}")
+                self.line(
+                    f"L[{slot + 1}] = (c{slot}, x{slot})" if kind == "ref" else f"L[{slot + 1}] = v{slot}"
+                )
         if code.level >= 1:
             for slot, (kind, v) in code.local_inits.items():
                 if slot < len(code.params):
@@ -796,8 +798,8 @@ class Translator:
         self.line("f_case(case_value)")
 
     def call_args(self, argc: int) -> list[str]:
-        args = self.stack[len(self.stack) - argc:] if argc else []
-        del self.stack[len(self.stack) - argc:]
+        args = self.stack[len(self.stack) - argc :] if argc else []
+        del self.stack[len(self.stack) - argc :]
         self.flush()
         return args
 
@@ -864,21 +866,11 @@ class Translator:
         self.push(self.temp(f"ord({self.pop()})"))
 
     def op_NEW(self, a: int, b: Any) -> None:
-        i = self.pop()
-        c = self.pop()
-        self.flush()
         shape, zero = self.prog.constants[a]
-        value = self.fresh(a) if shape is not None else f"[{self.const_value(zero)}]"
-        self.line(f"{c}[{i}] = {value}")
-
-    def const_value(self, v: Any) -> str:
-        return repr(v)
+        self.push(self.temp(self.fresh(a) if shape is not None else f"[{zero!r}]"))
 
     def op_DISPOSE(self, a: Any, b: Any) -> None:
-        i = self.pop()
-        c = self.pop()
-        self.flush()
-        self.line(f"{c}[{i}] = None")
+        self.push("None")
 
     def op_RETURN(self, a: Any, b: Any) -> None:
         self.line("return")
@@ -898,9 +890,23 @@ class Translator:
 HELPERS = {
     name: obj
     for name, obj in dict(globals()).items()
-    if name.startswith("f_") or name in ("m2_div", "m2_mod", "trunc", "set_range", "deep_copy", "str_list",
-                                          "str_copy", "to_str", "case_range", "Ref", "CharRef", "StrRef",
-                                          "ListRef")
+    if name.startswith("f_")
+    or name
+    in (
+        "m2_div",
+        "m2_mod",
+        "trunc",
+        "set_range",
+        "deep_copy",
+        "str_list",
+        "str_copy",
+        "to_str",
+        "case_range",
+        "Ref",
+        "CharRef",
+        "StrRef",
+        "ListRef",
+    )
 }
 
 
@@ -920,17 +926,26 @@ class Machine:
     def __init__(self, prog: Program, ctx: NativeContext):
         self.prog = prog
         self.ctx = ctx
-        self.globals: list[Any] = [None] * max(prog.nglobals, 1)
+        self.globals: list[Any] = []
         self.namespace: dict[str, Any] = dict(HELPERS)
         self.namespace.update(K=prog.constants, ctx=ctx, GLOBALS=self.globals)
+        self.sources: dict[int, str] = {}
+        self.sync()
+
+    def sync(self) -> None:
+        """Take in what the program gained since the last call (the REPL compiles piece by piece)."""
+        prog = self.prog
         for i, nat in enumerate(prog.natives):
             self.namespace[f"N{i}"] = nat.impl
         for i, (_, _, getter) in enumerate(prog.native_vars):
             self.namespace[f"NV{i}"] = getter
-        self.init_globals()
-        self.sources: dict[int, str] = {}
+        first = len(self.globals)
+        if prog.nglobals > first:
+            self.globals.extend([None] * (prog.nglobals - first))
+            self.init_globals(first)
         for i in range(len(prog.codes)):
-            self.load(i)
+            if i not in self.sources:
+                self.load(i)
 
     def init_globals(self, first: int = 0) -> None:
         for slot, (kind, v) in self.prog.global_inits.items():
@@ -977,8 +992,10 @@ def call_chain(tb: TracebackType | None, body_name: str) -> list[tuple[str, Pos]
 def runtime_error(exc: BaseException, message: str, status: int, body_name: str) -> AprilRuntimeError:
     chain = call_chain(exc.__traceback__, body_name)
     pos = chain[0][1] if chain else Pos(0, 0)
-    sites = [CallSite(name if i < len(chain) - 1 else f"{name} (module body)", p) for i, (name, p) in
-             enumerate(chain)]
+    sites = [
+        CallSite(name if i < len(chain) - 1 else f"{name} (module body)", p)
+        for i, (name, p) in enumerate(chain)
+    ]
     if len(sites) > 12:
         omitted = len(sites) - 10
         sites = sites[:8] + [CallSite(f"... {omitted} more calls ...", sites[8].pos)] + sites[-2:]
@@ -1003,8 +1020,9 @@ def run_guarded(fn: Callable[[], Any], body_name: str, max_depth: int = MAX_DEPT
         except VMFault as e:
             error[0] = runtime_error(e, e.message, e.exit_status, body_name)
         except RecursionError as e:
-            error[0] = runtime_error(e, f"recursion too deep (more than {max_depth} nested calls)",
-                                     EXIT_RUNTIME, body_name)
+            error[0] = runtime_error(
+                e, f"recursion too deep (more than {max_depth} nested calls)", EXIT_RUNTIME, body_name
+            )
         except BaseException as e:  # noqa: BLE001 -- sorted out below
             error[0] = classify(e, body_name)
         finally:
@@ -1015,16 +1033,28 @@ def run_guarded(fn: Callable[[], Any], body_name: str, max_depth: int = MAX_DEPT
         threading.stack_size(512 * 1024 * 1024)
     except (ValueError, RuntimeError):
         pass
-    th = threading.Thread(target=target, name="april-vm")
+    th = threading.Thread(target=target, name="april-vm", daemon=True)
     try:
         th.start()
     finally:
         threading.stack_size(old_size)
     while th.is_alive():
-        th.join(0.1)
+        try:
+            th.join(0.1)
+        except KeyboardInterrupt:
+            # Ctrl-C reaches the main thread: raise it inside the program's thread, where it
+            # unwinds the APRIL calls (and any motion) and becomes an "interrupted" runtime error.
+            interrupt(th)
     if error[0] is not None:
         raise error[0]
     return result[0]
+
+
+def interrupt(th: threading.Thread) -> None:
+    import ctypes
+
+    if th.ident is not None:
+        ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(th.ident), ctypes.py_object(KeyboardInterrupt))
 
 
 class InternalError(Exception):

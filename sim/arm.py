@@ -23,6 +23,9 @@ _SA = np.sin([j.alpha for j in P.DH])
 SERVO_KP = 0.2  # fraction of the position error removed per tick: 5 ms time constant at 1 ms
 SERVO_KD = 1.0  # velocity feed-forward taken in full
 _ZEROS = [0.0] * 6
+# s: a joint set-point moves on at its velocity this long without a new command; and a
+# command nearer than this at the speed limits is a trajectory sample, not a move
+EXTRAPOLATION = 0.05
 DLS_DAMPING = 0.01  # λ of the damped least squares, m (λ² added to J·Jᵀ)
 
 
@@ -59,14 +62,18 @@ def jacobian(q: np.ndarray) -> np.ndarray:
     return j
 
 
+_EYE6 = np.eye(6)
+_INV_VELOCITY_LIMIT = 1.0 / P.VELOCITY_LIMIT
+
+
 def dls_joint_velocity(j: np.ndarray, twist: np.ndarray, damping: float = DLS_DAMPING) -> np.ndarray:
     """q̇ = Jᵀ·(J·Jᵀ + λ²·I)⁻¹·twist: exact away from singularities, bounded near them."""
-    return j.T @ np.linalg.solve(j @ j.T + damping * damping * np.eye(6), twist)
+    return j.T @ np.linalg.solve(j @ j.T + (damping * damping) * _EYE6, twist)
 
 
-def scale_to_limits(qd: np.ndarray, limits: np.ndarray = P.VELOCITY_LIMIT) -> np.ndarray:
+def scale_to_limits(qd: np.ndarray) -> np.ndarray:
     """Scale a joint velocity uniformly (keeping its direction) so no joint exceeds its limit."""
-    worst = float(np.max(np.abs(qd) / limits))
+    worst = float((np.abs(qd) * _INV_VELOCITY_LIMIT).max())
     return qd / worst if worst > 1.0 else qd
 
 
@@ -77,7 +84,9 @@ def pose_error(current: np.ndarray, target: np.ndarray) -> np.ndarray:
     return np.concatenate([target[:3, 3] - current[:3, 3], w])
 
 
-def solve_ik(target: np.ndarray, q0: np.ndarray, iterations: int = 300, tol: float = 1e-10) -> np.ndarray | None:
+def solve_ik(
+    target: np.ndarray, q0: np.ndarray, iterations: int = 300, tol: float = 1e-10
+) -> np.ndarray | None:
     """Flange pose → joints, by damped Newton steps from q0 (steps bounded to 0.2 rad, so
     it starts well from a singular pose such as READY). None if it does not converge or
     ends outside the joint limits."""
@@ -93,7 +102,14 @@ def solve_ik(target: np.ndarray, q0: np.ndarray, iterations: int = 300, tol: flo
 
 
 class JointServo:
-    """Set-point, optional Cartesian twist, and the pybullet motors that follow them."""
+    """Set-point, optional Cartesian twist, and the pybullet motors that follow them.
+
+    A joint command (q, q̇) near the set-point (reachable within EXTRAPOLATION at the speed
+    limits) is a trajectory sample: the set-point jumps to q and moves on at q̇ until the
+    next command, for at most EXTRAPOLATION seconds (longer than the slowest control
+    period; then it stops, as a controller whose host went quiet). A goal farther away is
+    a move: the servo goes there on a straight joint-space path at the speed and
+    acceleration limits."""
 
     def __init__(
         self, client: int, body: int, joints: list[int], flange_link: int, tick: float, q0: np.ndarray
@@ -102,7 +118,11 @@ class JointServo:
         self.flange_link = flange_link
         self.target = np.array(q0, dtype=float)
         self.target_velocity = np.zeros(6)
+        self.goal = self.target.copy()
+        self.moving = False  # the rate limiter is still on its way to the goal
+        self.extrapolating = 0  # ticks left to move the set-point on at target_velocity
         self.twist: np.ndarray | None = None
+        self._path_speed = 0.0  # rad/s along the straight path of a rate-limited move
         self._kp = [SERVO_KP] * 6
         self._kd = [SERVO_KD] * 6
         self._forces = list(P.TORQUE_LIMIT)
@@ -110,26 +130,65 @@ class JointServo:
 
     def command(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
         self.twist = None
-        self.target = np.clip(np.asarray(q, dtype=float), P.LOWER, P.UPPER)
-        self.target_velocity = np.zeros(6) if qd is None else np.asarray(qd, dtype=float)
-        self._send()
+        self.goal = np.clip(np.asarray(q, dtype=float), P.LOWER, P.UPPER)
+        velocity = np.zeros(6) if qd is None else scale_to_limits(np.asarray(qd, dtype=float))
+        if float((np.abs(self.goal - self.target) * _INV_VELOCITY_LIMIT).max()) <= EXTRAPOLATION:
+            self.target, self.target_velocity, self.moving = self.goal.copy(), velocity, False
+            self.extrapolating = int(round(EXTRAPOLATION / self.tick)) if np.any(velocity) else 0
+            self._send()
+        else:
+            self.moving, self.extrapolating = True, 0
+            self._path_speed = float(np.sqrt(self.target_velocity @ self.target_velocity))
+            self._approach_goal()
 
     def command_twist(self, twist: np.ndarray) -> None:
         self.twist = np.asarray(twist, dtype=float).copy()
+        self.moving, self.extrapolating = False, 0
 
     def tick_update(self) -> None:
-        """Once per servo tick: integrate the Cartesian command into the set-point."""
-        if self.twist is None:
+        """Once per servo tick: integrate the Cartesian command into the set-point, or move
+        the set-point on toward a joint goal or along the last commanded velocity."""
+        if self.twist is not None:
+            qd = scale_to_limits(dls_joint_velocity(self._jacobian_at_target(), self.twist))
+            self.target = np.clip(self.target + qd * self.tick, P.LOWER, P.UPPER)
+            self.target_velocity = qd
+            self._send()
+        elif self.moving:
+            self._approach_goal()
+        elif self.extrapolating > 0:
+            self.extrapolating -= 1
+            if self.extrapolating == 0:
+                self.target_velocity = np.zeros(6)
+            else:
+                self.target = np.clip(self.target + self.target_velocity * self.tick, P.LOWER, P.UPPER)
+            self._send()
+
+    def _approach_goal(self) -> None:
+        """One tick of a straight joint-space move to the goal, at the speed and
+        acceleration limits (accelerate, cruise, brake to stop on the goal)."""
+        remaining = self.goal - self.target
+        distance = float(np.sqrt(remaining @ remaining))
+        if distance < 1e-12:
+            self.target, self.target_velocity, self.moving = self.goal.copy(), np.zeros(6), False
+            self._send()
             return
-        qd = scale_to_limits(dls_joint_velocity(self._jacobian_at_target(), self.twist))
-        self.target = np.clip(self.target + qd * self.tick, P.LOWER, P.UPPER)
-        self.target_velocity = qd
+        u = remaining / distance
+        along = np.maximum(np.abs(u), 1e-12)
+        v_max = float((P.VELOCITY_LIMIT / along).min())
+        a_max = float((P.ACCELERATION_LIMIT / along).min())
+        speed = min(v_max, float(np.sqrt(2.0 * a_max * distance)), self._path_speed + a_max * self.tick)
+        step = min(speed * self.tick, distance)
+        self._path_speed = speed
+        self.target = self.target + u * step
+        self.target_velocity = u * speed
+        if step >= distance:
+            self.target, self.target_velocity, self.moving = self.goal.copy(), np.zeros(6), False
         self._send()
 
     def _jacobian_at_target(self) -> np.ndarray:
         """J at the set-point, from pybullet's inverse-dynamics tree: the same numbers as
         jacobian() (tests check it) at a fifth of the cost, which matters every tick."""
-        q = list(self.target)
+        q = self.target.tolist()
         lin, ang = pb.calculateJacobian(
             self.body, self.flange_link, [0.0, 0.0, 0.0], q, _ZEROS, _ZEROS, physicsClientId=self.client
         )
@@ -140,8 +199,8 @@ class JointServo:
             self.body,
             self.joints,
             pb.POSITION_CONTROL,
-            targetPositions=list(self.target),
-            targetVelocities=list(self.target_velocity),
+            targetPositions=self.target.tolist(),
+            targetVelocities=self.target_velocity.tolist(),
             forces=self._forces,
             positionGains=self._kp,
             velocityGains=self._kd,

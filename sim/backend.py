@@ -72,7 +72,10 @@ class RobotBackend(Protocol):
     # ---------------------------------------------------------- commands (the MK-II)
     def command_joints(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
         """Servo set-point: joint angles (6,) rad and optional feed-forward velocities rad/s.
-        Cancels any Cartesian velocity command."""
+        Cancels any Cartesian velocity command. A set-point the joints can reach within
+        50 ms at their speed limits is a trajectory sample: the servo takes it at once and
+        moves it on at qd until the next command (for 50 ms at most, then it stops); a
+        farther one is a move, made at the speed and acceleration limits."""
 
     def command_cartesian_velocity(self, twist: np.ndarray) -> None:
         """The ALTER channel: a world-frame twist of the flange (v m/s about the flange
@@ -100,10 +103,12 @@ class RobotBackend(Protocol):
 
     # ---------------------------------------------------------- sensors
     def read_force(self) -> np.ndarray:
-        """The raw wrist reading F = K·S (6,), N and N·m, in the sensor frame: the wrench the
-        sensor's load applies to the sensor, including the tool's weight and any contact.
-        Sign: the force the tool applies to its environment (pressing along the sensor's +Z
-        on a surface gives fz > 0)."""
+        """The raw wrist reading F = K·S (6,), N and N·m, in the sensor frame, moments about
+        the sensor origin. What is measured is the wrench the sensor applies to its load
+        (gripper + tool): the push the tool gives its environment plus m·(a − g) of the load.
+        Sign: pressing along the sensor's +Z on a surface gives fz > 0; at rest the reading
+        is the load's gravity wrench, tool_gravity_wrench(equipped(), R) (−m·g in sensor axes:
+        with the tool pointing down, fz = −m·9.81)."""
 
     def read_ir(self) -> np.ndarray:
         """Raw IR readings (6,), in IR_NAMES order, in the sensor's own output unit
@@ -125,3 +130,14 @@ class RobotBackend(Protocol):
     # ---------------------------------------------------------- world model
     def objects(self) -> dict[str, np.ndarray]:
         """Named objects of the cell and their frames in the world (4×4, m)."""
+
+
+GRAVITY = np.array([0.0, 0.0, -9.81])  # m/s², world
+
+
+def tool_gravity_wrench(tool: ToolInfo, sensor_rotation: np.ndarray) -> np.ndarray:
+    """What read_force() shows at rest for `tool`: the wrench that holds the load up,
+    −m·g and com × (−m·g), in the sensor's axes; `sensor_rotation` is the sensor frame's
+    3×3 rotation in the world (flange rotation · sensor_frame() rotation)."""
+    f = -tool.mass * (sensor_rotation.T @ GRAVITY)
+    return np.concatenate([f, np.cross(tool.com, f)])

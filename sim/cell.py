@@ -16,6 +16,10 @@ import pybullet as pb
 from sim.contact import Box
 
 TABLE_TOP = 0.40  # m above the floor
+# Joints (deg) with the tool pointing about straight down over the table: a seed for the
+# inverse kinematics of work on the table. READY itself is a bad seed: its wrist is
+# singular (q5 = 0), and Newton steps from it may flip the wrist past joint 4's limits.
+WORK_POSE_DEG = (0.0, 45.0, -180.0, 0.0, -45.0, 0.0)
 TABLE_CENTER = (0.60, -0.05)  # x, y of the table top's centre
 TABLE_SIZE = (0.60, 1.10, 0.03)  # x, y, thickness
 
@@ -31,7 +35,7 @@ CONTOUR_RISE = (PROFILE_Y[2] - PROFILE_Y[1]) * np.tan(np.radians(CONTOUR_SLOPE_D
 PLATE_CENTER = (0.55, 0.20)
 PLATE_SIZE = (0.12, 0.12, 0.020)
 HOLE_SIDE = 0.0108  # square hole: 0.8 mm clearance on the 10 mm peg
-HOLE_OFFSET = (0.0, 0.0)  # hole axis relative to the plate centre, x, y
+HOLE_OFFSET = (0.0, -0.030)  # hole axis relative to the plate centre, x, y
 
 SAMPLE_SIZE = (0.08, 0.08, 0.010)
 SAMPLES = (("black_plastic", (0.40, -0.30)), ("white_ceramic", (0.40, -0.18)), ("steel", (0.40, -0.06)))
@@ -85,7 +89,9 @@ def _add_box(client: int, cell: Cell, name: str, pose: np.ndarray, size, materia
     half = np.asarray(size, dtype=float) / 2
     quat = _quaternion(pose[:3, :3])
     col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=list(half), physicsClientId=client)
-    vis = pb.createVisualShape(pb.GEOM_BOX, halfExtents=list(half), rgbaColor=RGBA[material], physicsClientId=client)
+    vis = pb.createVisualShape(
+        pb.GEOM_BOX, halfExtents=list(half), rgbaColor=RGBA[material], physicsClientId=client
+    )
     body = pb.createMultiBody(
         baseMass=0.0,
         baseCollisionShapeIndex=col,
@@ -158,7 +164,9 @@ def _build_plate(client: int, cell: Cell) -> None:
         (hx - a, hx + a, hy + a, y_hi),
     )
     for xa, xb, ya, yb in pieces:
-        _add_box(client, cell, "plate", frame(((xa + xb) / 2, (ya + yb) / 2, zc)), (xb - xa, yb - ya, th), "steel")
+        _add_box(
+            client, cell, "plate", frame(((xa + xb) / 2, (ya + yb) / 2, zc)), (xb - xa, yb - ya, th), "steel"
+        )
     cell.objects["plate"] = frame((px, py, TABLE_TOP + th))
     cell.objects["hole"] = frame((hx, hy, TABLE_TOP + th))
 

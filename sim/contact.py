@@ -16,6 +16,7 @@ Spheres add up: a peg in a hole touching two walls gets two forces.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,6 +27,9 @@ CONTACT_STIFFNESS = 2000.0  # N/m: sensor + contact compliance, 2 N/mm
 CONTACT_DAMPING = 2.0  # N·s/m
 FRICTION_MU = 0.2
 FRICTION_SMOOTHING = 1e-3  # m/s: below this sliding speed friction fades in linearly
+APEX_RADIUS = 1e-4  # m: the sharp peg's point
+NEAR_REFRESH = 8  # ticks between broad-phase refreshes
+NEAR_MARGIN = 0.03  # m the tool may travel between refreshes (the PUMA's tool moves < 2 m/s)
 
 
 @dataclass(frozen=True)
@@ -59,9 +63,6 @@ class ContactResult:
     points: int  # how many spheres touch
 
 
-NO_CONTACT_POINTS = 0
-
-
 class Obstacles:
     """The cell's boxes as arrays, for vectorised sphere–box depths."""
 
@@ -70,41 +71,70 @@ class Obstacles:
         self.rotations = np.array([b.pose[:3, :3] for b in boxes])  # (B, 3, 3)
         self.origins = np.array([b.pose[:3, 3] for b in boxes])  # (B, 3)
         self.half = np.array([b.half_extents for b in boxes])  # (B, 3)
+        # local = world · M − T for all boxes at once: M (3, 3B) holds the rotations side by side
+        self.to_local = np.hstack(list(self.rotations))
+        self.offset = np.concatenate([o @ r for o, r in zip(self.origins, self.rotations, strict=True)])
         bounds = [b.aabb() for b in boxes]
         self.lo = np.array([lo for lo, _ in bounds])
         self.hi = np.array([hi for _, hi in bounds])
         self.top = float(self.hi[:, 2].max())
+        self._subsets: dict[tuple[int, ...], Obstacles] = {}
 
-    def near(self, lo: np.ndarray, hi: np.ndarray) -> np.ndarray:
-        """Indices of boxes whose bounds overlap [lo, hi]."""
-        return np.flatnonzero(np.all(self.lo <= hi, axis=1) & np.all(self.hi >= lo, axis=1))
+    def subset(self, which: np.ndarray) -> Obstacles:
+        """The boxes `which` as Obstacles of their own (made once per distinct set)."""
+        key = tuple(which.tolist())
+        if key not in self._subsets:
+            self._subsets[key] = Obstacles([self.boxes[i] for i in key])
+        return self._subsets[key]
+
+    def near(self, point: np.ndarray, radius: float) -> np.ndarray:
+        """Indices of the boxes whose bounds come within `radius` of `point`."""
+        return np.flatnonzero(
+            np.all(self.lo - radius <= point, axis=1) & np.all(self.hi + radius >= point, axis=1)
+        )
 
 
 def sphere_depths(
-    centers: np.ndarray, radii: np.ndarray, obstacles: Obstacles, which: np.ndarray
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """For each sphere, against the union of the boxes `which`: (depth (S,), outward
-    normal of the surface (S, 3), signed distance of the centre to it (S,))."""
-    rot, half = obstacles.rotations[which], obstacles.half[which]
-    local = np.einsum("sbi,bij->sbj", centers[:, None, :] - obstacles.origins[which][None], rot)
-    q = np.abs(local) - half
-    outside = np.linalg.norm(np.maximum(q, 0.0), axis=2)
-    inside = np.minimum(q.max(axis=2), 0.0)
-    sdf = outside + inside  # (S, B)
-    best = np.argmin(sdf, axis=1)
-    s = np.arange(len(centers))
-    l_best, q_best, sdf_best = local[s, best], q[s, best], sdf[s, best]
-    # Outward normal in the box frame: from the nearest surface point if outside, else the
-    # face of least depth.
-    closest = np.clip(l_best, -half[best], half[best])
-    n_out = l_best - closest
-    face = np.argmax(q_best, axis=1)
-    n_in = np.zeros_like(l_best)
-    n_in[s, face] = np.sign(l_best[s, face])
-    out = outside[s, best] > 1e-12
-    n_local = np.where(out[:, None], n_out / np.maximum(outside[s, best], 1e-12)[:, None], n_in)
-    normals = np.einsum("sij,sj->si", rot[best], n_local)
-    return radii - sdf_best, normals, sdf_best
+    centers: np.ndarray, radii: np.ndarray, obstacles: Obstacles
+) -> list[tuple[int, float, np.ndarray, np.ndarray]]:
+    """The spheres that sink into the union of the boxes, as (sphere index, depth, outward
+    unit normal (world), nearest point of the surface (world)). The test runs on all
+    spheres and boxes at once; the few spheres that touch are then handled one by one."""
+    local = (centers @ obstacles.to_local - obstacles.offset).reshape(len(centers), -1, 3)  # (S, B, 3)
+    q = np.abs(local) - obstacles.half
+    q_out = np.maximum(q, 0.0)
+    sdf = np.sqrt(np.einsum("sbi,sbi->sb", q_out, q_out)) + np.minimum(q.max(axis=2), 0.0)
+    depth = radii - sdf.min(axis=1)  # in the union of the boxes: from the nearest one
+    hits = np.flatnonzero(depth > 0.0).tolist()
+    if not hits:
+        return []
+    best = sdf.argmin(axis=1)
+    return [_touch(i, int(best[i]), float(depth[i]), local, obstacles, centers) for i in hits]
+
+
+def _touch(i: int, b: int, depth: float, local: np.ndarray, obstacles: Obstacles, centers: np.ndarray):
+    """One touching sphere: the outward normal of box b toward its centre, from the
+    nearest surface point if the centre is outside, else out of the nearest face.
+    (Plain floats: on three numbers they are faster than numpy.)"""
+    l, half = local[i, b].tolist(), obstacles.half[b].tolist()
+    q = [abs(x) - h for x, h in zip(l, half, strict=True)]
+    q_out = [max(x, 0.0) for x in q]
+    outside = math.sqrt(q_out[0] ** 2 + q_out[1] ** 2 + q_out[2] ** 2)
+    if outside > 1e-12:
+        n_local = [math.copysign(x / outside, y) for x, y in zip(q_out, l, strict=True)]
+        sdf = outside
+    else:
+        k = max(range(3), key=q.__getitem__)
+        n_local = [0.0, 0.0, 0.0]
+        n_local[k] = 1.0 if l[k] >= 0.0 else -1.0
+        sdf = q[k]
+    normal = obstacles.rotations[b] @ n_local
+    return i, depth, normal, centers[i] - sdf * normal
+
+
+def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """a × b for 3-vectors (np.cross costs ten times more on vectors this short)."""
+    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
 
 
 class ContactElement:
@@ -112,40 +142,66 @@ class ContactElement:
 
     def __init__(self, obstacles: Obstacles, spheres: Spheres) -> None:
         self.obstacles = obstacles
+        self._near: Obstacles | None = None
+        self._countdown = 0
         self.set_spheres(spheres)
 
     def set_spheres(self, spheres: Spheres) -> None:
         self.spheres = spheres
-        self._reach = float(np.max(np.linalg.norm(spheres.centers, axis=1) + spheres.radii))
+        self.reach = float(np.max(np.linalg.norm(spheres.centers, axis=1) + spheres.radii))
+        self._countdown = 0
+
+    def may_touch(self, position) -> bool:
+        """Could the tool, its link frame at `position`, touch anything now? The broad
+        phase: every NEAR_REFRESH calls it picks the boxes within reach plus NEAR_MARGIN
+        of travel; in between it only counts."""
+        if self._countdown <= 0:
+            which = self.obstacles.near(np.asarray(position), self.reach + NEAR_MARGIN)
+            self._near = self.obstacles.subset(which) if len(which) else None
+            self._countdown = NEAR_REFRESH
+        self._countdown -= 1
+        return self._near is not None
 
     def wrench(
-        self, position: np.ndarray, rotation: np.ndarray, com: np.ndarray, velocity: np.ndarray, omega: np.ndarray
+        self,
+        position: np.ndarray,
+        rotation: np.ndarray,
+        com: np.ndarray,
+        velocity: np.ndarray,
+        omega: np.ndarray,
     ) -> ContactResult | None:
-        """The contact wrench on the tool, or None when nothing touches.
+        """The contact wrench on the tool, or None when nothing touches. Call may_touch
+        first, once per tick.
 
         position, rotation: the tool link frame in the world; com, velocity, omega: a point
         of the link and its velocity, and the link's angular velocity (world)."""
-        if position[2] - self._reach > self.obstacles.top:
+        if self._near is None:
             return None
         centers = position + self.spheres.centers @ rotation.T
-        radii = self.spheres.radii
-        which = self.obstacles.near((centers - radii[:, None]).min(axis=0), (centers + radii[:, None]).max(axis=0))
-        if len(which) == 0:
+        touches = sphere_depths(centers, self.spheres.radii, self._near)
+        if not touches:
             return None
-        depth, normals, sdf = sphere_depths(centers, radii, self.obstacles, which)
-        touching = depth > 0.0
-        if not np.any(touching):
-            return None
-        depth, n, c = depth[touching], normals[touching], centers[touching]
-        points = c - sdf[touching][:, None] * n  # on the box surface
-        v = velocity + np.cross(omega, points - com)
-        vn = np.einsum("si,si->s", v, n)
-        f_normal = np.maximum(CONTACT_STIFFNESS * depth - CONTACT_DAMPING * vn, 0.0)
-        v_t = v - vn[:, None] * n
-        speed = np.sqrt(np.einsum("si,si->s", v_t, v_t) + FRICTION_SMOOTHING**2)
-        forces = f_normal[:, None] * n - (FRICTION_MU * f_normal / speed)[:, None] * v_t
-        torque = np.cross(points - position, forces).sum(axis=0)
-        return ContactResult(forces.sum(axis=0), torque, position.copy(), int(touching.sum()))
+        force, torque = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
+        o, c, v0, w = position.tolist(), com.tolist(), velocity.tolist(), omega.tolist()
+        for _, depth, normal, point in touches:
+            n, p = normal.tolist(), point.tolist()
+            r = [p[0] - c[0], p[1] - c[1], p[2] - c[2]]
+            v = [a + b for a, b in zip(v0, _cross3(w, r), strict=True)]  # velocity of the touching point
+            vn = v[0] * n[0] + v[1] * n[1] + v[2] * n[2]
+            f_normal = max(CONTACT_STIFFNESS * depth - CONTACT_DAMPING * vn, 0.0)
+            v_t = [v[k] - vn * n[k] for k in range(3)]
+            speed = math.sqrt(v_t[0] ** 2 + v_t[1] ** 2 + v_t[2] ** 2 + FRICTION_SMOOTHING**2)
+            friction = FRICTION_MU * f_normal / speed
+            f = [f_normal * n[k] - friction * v_t[k] for k in range(3)]
+            t = _cross3([p[0] - o[0], p[1] - o[1], p[2] - o[2]], f)
+            for k in range(3):
+                force[k] += f[k]
+                torque[k] += t[k]
+        return ContactResult(np.array(force), np.array(torque), position.copy(), len(touches))
+
+
+def _cross3(a: list[float], b: list[float]) -> list[float]:
+    return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 
 def peg_spheres(tip_z: float, radius: float, shaft_from: float) -> Spheres:
@@ -158,14 +214,14 @@ def peg_spheres(tip_z: float, radius: float, shaft_from: float) -> Spheres:
 
 
 def sharp_peg_spheres(tip_z: float, radius: float, cone: float, shaft_from: float) -> Spheres:
-    """A peg ending in a cone of length `cone`: a small sphere at the apex, spheres
-    inscribed in the cone further back, then the shaft."""
+    """A peg ending in a cone of length `cone`: a 0.1 mm sphere whose end is the apex,
+    spheres inscribed in the cone further back, then the shaft."""
     sin_half = radius / np.hypot(radius, cone)
-    s = np.array([0.0003, 0.008, 0.013])  # distances from the apex along the axis
-    r_cone = np.maximum(s * sin_half, 1e-4)
+    s = np.array([0.008, 0.013])  # distances of the inscribed spheres' centres from the apex
     shaft = np.arange(tip_z - cone - 0.0025, shaft_from - 1e-9, -0.0025)
-    zs = np.concatenate([tip_z - s, shaft])
-    return _on_axis(zs, np.concatenate([r_cone, np.full(len(shaft), radius)]))
+    zs = np.concatenate([[tip_z - APEX_RADIUS], tip_z - s, shaft])
+    radii = np.concatenate([[APEX_RADIUS], s * sin_half, np.full(len(shaft), radius)])
+    return _on_axis(zs, radii)
 
 
 def finger_spheres(finger_y: float, tip_z: float, radius: float) -> Spheres:

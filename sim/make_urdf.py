@@ -134,11 +134,16 @@ def _sensor_link() -> str:
     adapter_len = P.ADAPTER_BOTTOM - P.ADAPTER_TOP
     sensor_len = P.SENSOR_Z - P.SENSOR_TOP
     body = _geometry(
-        "cylinder", (P.ADAPTER_RADIUS, adapter_len), (0.0, 0.0, P.ADAPTER_TOP + adapter_len / 2), rgba=DARK_RGBA
+        "cylinder",
+        (P.ADAPTER_RADIUS, adapter_len),
+        (0.0, 0.0, P.ADAPTER_TOP + adapter_len / 2),
+        rgba=DARK_RGBA,
     ) + _geometry(
         "cylinder", (P.SENSOR_RADIUS, sensor_len), (0.0, 0.0, P.SENSOR_TOP + sensor_len / 2), rgba=SENSOR_RGBA
     )
-    return _link("ft_sensor", _inertial(P.SENSOR_MASS, (0.0, 0.0, P.SENSOR_TOP), diag=(4e-4, 4e-4, 3e-4)) + body)
+    return _link(
+        "ft_sensor", _inertial(P.SENSOR_MASS, (0.0, 0.0, P.SENSOR_TOP), diag=(4e-4, 4e-4, 3e-4)) + body
+    )
 
 
 def _gripper_link() -> str:

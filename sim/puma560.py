@@ -68,6 +68,7 @@ VISCOUS_MOTOR = (1.48e-3, 0.817e-3, 1.38e-3, 71.2e-6, 82.6e-6, 36.7e-6)  # N·m�
 # servo never exceeds when it turns a Cartesian command into joint motion.
 TORQUE_LIMIT = np.array([97.6, 186.4, 89.4, 24.2, 20.1, 21.3])  # N·m
 VELOCITY_LIMIT = np.array([1.5, 1.5, 1.5, 3.0, 3.0, 3.0])  # rad/s
+ACCELERATION_LIMIT = np.array([4.0, 4.0, 4.0, 10.0, 10.0, 10.0])  # rad/s², of the servo's own moves
 
 LOWER = np.array([j.lower for j in DH])
 UPPER = np.array([j.upper for j in DH])

@@ -21,20 +21,31 @@ import pybullet as pb
 
 from sim import puma560 as P
 from sim.arm import JointServo, jacobian
-from sim.backend import IR_NAMES, ToolInfo
+from sim.backend import GRAVITY, IR_NAMES, ToolInfo
 from sim.cell import Cell, build_cell
-from sim.contact import ContactElement, ContactResult, Obstacles, Spheres, finger_spheres, join
-from sim.contact import peg_spheres, sharp_peg_spheres
+from sim.contact import (
+    ContactElement,
+    ContactResult,
+    Obstacles,
+    Spheres,
+    cross,
+    finger_spheres,
+    join,
+    peg_spheres,
+    sharp_peg_spheres,
+)
 from sim.make_urdf import URDF_PATH
 from sim.sensors.force import ForceTorqueSensor
 from sim.sensors.infrared import InfraredArray
 from sim.sensors.ultrasound import Ultrasound
 
-GRAVITY = np.array([0.0, 0.0, -9.81])
 TOOL_NAMES = ("peg", "sharp_peg", "none")
 _TOOL_Z = P.FINGER_TIP  # the tool link's frame is ToolRef: z = FINGER_TIP on the flange axis
 _SENSOR_IN_TOOL = np.array([0.0, 0.0, P.SENSOR_Z - P.FINGER_TIP])
+_IR_STACK = np.array([P.IR_FRAMES[name] for name in IR_NAMES])  # (6, 4, 4), relative to the flange
 _GUI_REFRESH_TICKS = 20  # in GUI mode, the tool's picture follows the gripper this often
+ACCEL_WINDOW = 8  # ticks over which the load's acceleration is estimated
+ULTRASOUND_CYCLE = 0.020  # s between the ultrasonic ranger's firings (its echo from 1.8 m takes 10.5 ms)
 
 
 def _tool_infos() -> dict[str, ToolInfo]:
@@ -68,14 +79,22 @@ class SimCell:
 
     def __init__(self, seed: int = 0, gui: bool = False, tick: float = 0.001) -> None:
         if gui and not os.environ.get("DISPLAY"):
-            raise RuntimeError("gui=True needs a display, and DISPLAY is not set (run headless without --gui)")
+            raise RuntimeError(
+                "gui=True needs a display, and DISPLAY is not set (run headless without --gui)"
+            )
         self._tick = float(tick)
         self._gui = gui
         self.client = pb.connect(pb.GUI if gui else pb.DIRECT)
+        if self.client < 0:
+            where = f" on DISPLAY={os.environ.get('DISPLAY')}" if gui else ""
+            raise RuntimeError(f"pybullet could not start its {'GUI' if gui else 'physics server'}{where}")
         pb.setGravity(*GRAVITY, physicsClientId=self.client)
         pb.setTimeStep(self._tick, physicsClientId=self.client)
         self.arm = pb.loadURDF(
-            str(URDF_PATH), useFixedBase=True, flags=pb.URDF_USE_INERTIA_FROM_FILE, physicsClientId=self.client
+            str(URDF_PATH),
+            useFixedBase=True,
+            flags=pb.URDF_USE_INERTIA_FROM_FILE,
+            physicsClientId=self.client,
         )
         links = {
             pb.getJointInfo(self.arm, i, physicsClientId=self.client)[12].decode(): i
@@ -99,11 +118,14 @@ class SimCell:
         self._tools = _tool_infos()
         self._tool = self._tools["peg"]
         self._contact = ContactElement(Obstacles(self.cell.boxes), _tool_spheres("peg"))
-        self._contact_top = self._contact.obstacles.top
         self._last_contact: ContactResult | None = None
-        self._state = self._prev_state = self._tool_state()
+        self._state = self._tool_state()  # fetched after every step: the pose the next tick starts from
+        self._velocities = np.zeros((ACCEL_WINDOW + 1, 3))  # the tool link's last velocities, a ring
         self._tool_visual = -1
         self._ticks = 0
+        self._flange, self._flange_tick = np.eye(4), -1
+        self._us_fired: float | None = None  # when the ultrasonic ranger last fired, s
+        self._us_range: float | None = None
         self.equip("peg")
 
     # ---------------------------------------------------------- time
@@ -120,11 +142,14 @@ class SimCell:
 
     def _step_tick(self) -> None:
         self.servo.tick_update()
-        self._prev_state, self._state = self._state, self._tool_state()
         contact = self._contact_wrench(self._state)
         if contact is not None:
             pb.applyExternalForce(
-                self.arm, self.tool_link, contact.force.tolist(), contact.origin.tolist(), pb.WORLD_FRAME,
+                self.arm,
+                self.tool_link,
+                contact.force.tolist(),
+                contact.origin.tolist(),
+                pb.WORLD_FRAME,
                 physicsClientId=self.client,
             )
             pb.applyExternalTorque(
@@ -133,16 +158,22 @@ class SimCell:
         self._last_contact = contact
         pb.stepSimulation(physicsClientId=self.client)
         self._ticks += 1
+        self._state = self._tool_state()
+        self._velocities[self._ticks % (ACCEL_WINDOW + 1)] = self._state[6]
         if self._gui and self._ticks % _GUI_REFRESH_TICKS == 0:
             self._place_tool_visual()
 
     def _tool_state(self) -> tuple:
         return pb.getLinkState(
-            self.arm, self.tool_link, computeLinkVelocity=1, computeForwardKinematics=1, physicsClientId=self.client
+            self.arm,
+            self.tool_link,
+            computeLinkVelocity=1,
+            computeForwardKinematics=1,
+            physicsClientId=self.client,
         )
 
     def _contact_wrench(self, state: tuple) -> ContactResult | None:
-        if state[4][2] - self._contact._reach > self._contact_top:  # far above the cell: nothing to do
+        if not self._contact.may_touch(state[4]):  # the cheap test first: most ticks end here
             return None
         rotation = np.array(pb.getMatrixFromQuaternion(state[5])).reshape(3, 3)
         return self._contact.wrench(
@@ -165,8 +196,12 @@ class SimCell:
         return P.VELOCITY_LIMIT.copy()
 
     def flange_pose(self) -> np.ndarray:
-        state = pb.getLinkState(self.arm, self.flange_link, computeForwardKinematics=1, physicsClientId=self.client)
-        return _pose(state[4], state[5])
+        if self._flange_tick != self._ticks:  # once per tick, however many sensors ask
+            state = pb.getLinkState(
+                self.arm, self.flange_link, computeForwardKinematics=1, physicsClientId=self.client
+            )
+            self._flange, self._flange_tick = _pose(state[4], state[5]), self._ticks
+        return self._flange.copy()
 
     def jacobian(self) -> np.ndarray:
         return jacobian(self.joint_positions())
@@ -180,6 +215,19 @@ class SimCell:
 
     def hold(self) -> None:
         self.servo.command(self.joint_positions())
+
+    def reset_joints(self, q: np.ndarray) -> None:
+        """Put the arm at q at rest at once, holding there (for tests and set-ups; not part
+        of the backend protocol: a real arm cannot be teleported)."""
+        for j, angle in zip(self.joints, q, strict=True):
+            pb.resetJointState(self.arm, j, float(angle), 0.0, physicsClientId=self.client)
+        self.servo.target = np.array(q, dtype=float)
+        self.servo.command(q)
+        self._state = self._tool_state()
+        self._velocities[:] = 0.0
+        self._last_contact = None
+        self._us_fired = None
+        self._flange_tick = -1
 
     # ---------------------------------------------------------- tools
     def tools(self) -> dict[str, ToolInfo]:
@@ -213,30 +261,31 @@ class SimCell:
         rotation = np.array(pb.getMatrixFromQuaternion(state[5])).reshape(3, 3)
         origin = np.array(state[4]) + rotation @ _SENSOR_IN_TOOL
         com = origin + rotation @ self._tool.com
-        accel = self._load_acceleration(rotation, com)
+        accel = self._load_acceleration()
         force = self._tool.mass * (accel - GRAVITY)
-        moment = np.cross(com - origin, force)
+        moment = cross(com - origin, force)
         contact = self._last_contact
         if contact is not None:
             force = force - contact.force
-            moment = moment - contact.torque - np.cross(contact.origin - origin, contact.force)
+            moment = moment - contact.torque - cross(contact.origin - origin, contact.force)
         return np.concatenate([rotation.T @ force, rotation.T @ moment])
 
-    def _load_acceleration(self, rotation: np.ndarray, com: np.ndarray) -> np.ndarray:
-        """Linear acceleration of the load's centre of mass over the last tick (finite
-        difference of pybullet's link velocities, moved to the load's centre of mass)."""
-        velocities = []
-        for state in (self._prev_state, self._state):
-            v, w = np.array(state[6]), np.array(state[7])
-            velocities.append(v + np.cross(w, com - np.array(state[0])))
-        return (velocities[1] - velocities[0]) / self._tick
+    def _load_acceleration(self) -> np.ndarray:
+        """Linear acceleration of the tool link's centre of mass, the mean over the last
+        ACCEL_WINDOW ticks (a finite difference of pybullet's velocities, which jitter by
+        a fraction of a mm/s from tick to tick; the load is rigid with the tool link, and
+        the rotational part, ω̇ × r, is left out: it is small at the load's short lever)."""
+        window = min(ACCEL_WINDOW, self._ticks)
+        if window == 0:
+            return np.zeros(3)
+        now, then = self._ticks % (ACCEL_WINDOW + 1), (self._ticks - window) % (ACCEL_WINDOW + 1)
+        return (self._velocities[now] - self._velocities[then]) / (window * self._tick)
 
     def read_force(self) -> np.ndarray:
         return self._ft.read(self.true_wrench())
 
-    def _ir_poses(self) -> list[np.ndarray]:
-        flange = self.flange_pose()
-        return [flange @ P.IR_FRAMES[name] for name in IR_NAMES]
+    def _ir_poses(self) -> np.ndarray:
+        return self.flange_pose() @ _IR_STACK
 
     def read_ir(self) -> np.ndarray:
         return self._ir.sample(self.client, self._ir_poses(), self.cell.material_of)
@@ -251,7 +300,14 @@ class SimCell:
         return float(self._ir.max_range)
 
     def read_ultrasound(self) -> float | None:
-        return self._us.sample(self.client, self.flange_pose() @ P.ULTRASOUND_FRAME)
+        """The last range of the ranger, which fires (casts its rays) when read at least
+        ULTRASOUND_CYCLE after its last firing: an echo from 1.8 m takes 10.5 ms to come
+        back, so a Polaroid ranger cannot measure every 4 ms, and between firings it reports
+        the range it has."""
+        if self._us_fired is None or self.time() - self._us_fired >= ULTRASOUND_CYCLE - 1e-9:
+            self._us_range = self._us.sample(self.client, self.flange_pose() @ P.ULTRASOUND_FRAME)
+            self._us_fired = self.time()
+        return self._us_range
 
     # ---------------------------------------------------------- world model
     def objects(self) -> dict[str, np.ndarray]:
@@ -287,7 +343,9 @@ class SimCell:
     def _place_tool_visual(self) -> None:
         if self._tool_visual < 0:
             return
-        state = pb.getLinkState(self.arm, self.tool_link, computeForwardKinematics=1, physicsClientId=self.client)
+        state = pb.getLinkState(
+            self.arm, self.tool_link, computeForwardKinematics=1, physicsClientId=self.client
+        )
         pb.resetBasePositionAndOrientation(self._tool_visual, state[4], state[5], physicsClientId=self.client)
 
 
@@ -326,4 +384,3 @@ def _tool_visual_shape(client: int, name: str) -> int:
         visualFramePositions=positions,
         physicsClientId=client,
     )
-

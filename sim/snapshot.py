@@ -14,7 +14,7 @@ import numpy as np
 import pybullet as pb
 
 # The default camera: from the front left, above the table, looking at the work area.
-CAMERA_TARGET = (0.45, -0.05, 0.55)
+CAMERA_TARGET = (0.35, -0.05, 0.75)
 CAMERA_DISTANCE = 1.9
 CAMERA_YAW = 50.0  # deg about world z
 CAMERA_PITCH = -28.0  # deg
@@ -27,7 +27,12 @@ def write_png(path: Path, rgb: np.ndarray) -> Path:
     rows = np.hstack([np.zeros((h, 1), dtype=np.uint8), rgb.reshape(h, w * 3)])  # filter byte 0
 
     def chunk(kind: bytes, data: bytes) -> bytes:
-        return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+        return (
+            struct.pack(">I", len(data))
+            + kind
+            + data
+            + struct.pack(">I", zlib.crc32(kind + data) & 0xFFFFFFFF)
+        )
 
     header = struct.pack(">IIBBBBB", w, h, 8, 2, 0, 0, 0)
     png = b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", header) + chunk(b"IDAT", zlib.compress(rows.tobytes(), 6))
@@ -46,7 +51,9 @@ def render(
     pitch: float = CAMERA_PITCH,
 ) -> np.ndarray:
     """An (h, w, 3) uint8 picture of the world `client`, by the TinyRenderer (no display needed)."""
-    view = pb.computeViewMatrixFromYawPitchRoll(list(target), distance, yaw, pitch, 0.0, 2, physicsClientId=client)
+    view = pb.computeViewMatrixFromYawPitchRoll(
+        list(target), distance, yaw, pitch, 0.0, 2, physicsClientId=client
+    )
     proj = pb.computeProjectionMatrixFOV(FIELD_OF_VIEW, width / height, 0.05, 10.0, physicsClientId=client)
     _, _, rgba, _, _ = pb.getCameraImage(
         width,
@@ -63,3 +70,35 @@ def render(
 
 def render_png(client: int, path: Path, width: int = 800, height: int = 600, **camera) -> Path:
     return write_png(path, render(client, width, height, **camera))
+
+
+def main() -> None:
+    """Write the pictures of docs/workcell.md: python -m sim.snapshot [folder]."""
+    import sys
+
+    from sim.arm import solve_ik
+    from sim.cell import CONTOUR_RISE, WORK_POSE_DEG
+    from sim.simcell import SimCell
+
+    folder = Path(sys.argv[1] if len(sys.argv) > 1 else "docs/img")
+    sim = SimCell()
+    try:
+        down = np.array([[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]])
+        tip = sim.objects()["contour"][:3, 3] + np.array([0.0, 0.16, CONTOUR_RISE])
+        flange = np.eye(4)
+        flange[:3, :3] = down
+        flange[:3, 3] = tip - down @ sim.equipped().tip[:3, 3]
+        sim.reset_joints(solve_ik(flange, np.radians(WORK_POSE_DEG)))
+        sim.step(0.1)
+        print(sim.snapshot(folder / "workcell.png", 960, 720))
+        sim._place_tool_visual()
+        close = render(
+            sim.client, 800, 600, target=tuple(tip + [0.0, 0.0, 0.08]), distance=0.45, yaw=70, pitch=-15
+        )
+        print(write_png(folder / "gripper.png", close))
+    finally:
+        sim.close()
+
+
+if __name__ == "__main__":
+    main()

@@ -18,9 +18,10 @@ from april_lang.errors import CompileErrors
 from april_lang.parser import parse_definition, parse_module, parse_repl
 
 FUZZ = settings(
-    max_examples=600,
+    max_examples=1000,
     deadline=None,
     derandomize=True,
+    database=None,
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],
 )
 
@@ -97,21 +98,33 @@ def pieces(source: str) -> list[str]:
     return _PIECES.findall(source)
 
 
+def assert_inside(pos: ast.Pos, lines: list[str], what: object) -> None:
+    assert 1 <= pos.line <= len(lines), (pos, what)
+    assert 1 <= pos.col <= len(lines[pos.line - 1]) + 1, (pos, what)
+
+
 def assert_well_reported(source: str, parse) -> None:
-    """parse(source) returns, or raises CompileErrors with positions inside source."""
+    """parse(source) returns a tree whose nodes all have positions inside source,
+    or raises CompileErrors whose diagnostics all have positions inside source."""
+    lines = source.split("\n")
     try:
         result = parse(source)
     except CompileErrors as errors:
         assert errors.diagnostics, "CompileErrors without a diagnostic"
         assert isinstance(errors.incomplete, bool)
-        lines = source.split("\n")
         for diagnostic in errors.diagnostics:
-            pos = diagnostic.pos
             assert isinstance(diagnostic.message, str) and diagnostic.message
-            assert 1 <= pos.line <= len(lines), (pos, diagnostic.message)
-            assert 1 <= pos.col <= len(lines[pos.line - 1]) + 1, (pos, diagnostic.message)
-    else:
-        assert isinstance(result, ast.Module | ast.DefinitionModule | list)
+            assert_inside(diagnostic.pos, lines, diagnostic.message)
+        return
+    assert isinstance(result, ast.Module | ast.DefinitionModule | list)
+    pending = [result]
+    while pending:
+        value = pending.pop()
+        if isinstance(value, ast.Node):
+            assert_inside(value.pos, lines, value)
+            pending.extend(vars(value).values())
+        elif isinstance(value, list | tuple):
+            pending.extend(value)
 
 
 @st.composite
@@ -173,7 +186,7 @@ def test_token_soup(source):
     assert_well_reported(source, parse_repl)
 
 
-@settings(FUZZ, max_examples=300)
+@settings(FUZZ, max_examples=500)
 @given(st.text(max_size=200))
 def test_arbitrary_text(source):
     assert_well_reported(source, parse_module)

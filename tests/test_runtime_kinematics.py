@@ -37,7 +37,13 @@ TABLE = [(0.6718, 0, 90), (0, 0.4318, 0), (0.15005, 0.0203, -90), (0.4318, 0, 90
 def reference_fk(q: np.ndarray) -> np.ndarray:
     t = np.eye(4)
     for qi, (d, a, alpha) in zip(q, TABLE, strict=True):
-        t = t @ elementary("rz", qi) @ elementary("tz", d) @ elementary("tx", a) @ elementary("rx", math.radians(alpha))
+        t = (
+            t
+            @ elementary("rz", qi)
+            @ elementary("tz", d)
+            @ elementary("tx", a)
+            @ elementary("rx", math.radians(alpha))
+        )
     return t
 
 
@@ -158,6 +164,14 @@ def test_trans_is_translation_then_fixed_axis_rotation():
     assert np.allclose(f[:3, :3] @ [0, 1, 0], [0, 0, 1])  # Rx(90) takes y to z
     g = frames.trans(0, 0, 0, 90, 90, 0)  # Ry(90)·Rx(90): x first, then y
     assert np.allclose(g[:3, :3], frames.rot_y(90) @ frames.rot_x(90))
+
+
+def test_rot_frames_are_pure_rotations():
+    f = frames.rotz(90)
+    assert np.allclose(f[:3, 3], 0) and np.allclose(f @ [1, 0, 0, 1], [0, 1, 0, 1])
+    assert np.allclose(
+        frames.rotx(30) @ frames.roty(20), frames.trans(0, 0, 0, 30, 0, 0) @ frames.trans(0, 0, 0, 0, 20, 0)
+    )
 
 
 def test_inverse_compose_shift_distance():

@@ -11,11 +11,12 @@ import math
 import numpy as np
 import pytest
 
-from april_lang.runtime import frames
+from april_lang.runtime import frames, kinematics
 from april_lang.runtime.errors import SafetyStop
 from april_lang.runtime.robot import Robot
 from april_lang.runtime.values import (
     UND,
+    After,
     Distances,
     Either,
     Force,
@@ -23,7 +24,6 @@ from april_lang.runtime.values import (
     Reached,
     Sensor,
     Status,
-    After,
 )
 
 simcell = pytest.importorskip("sim.simcell")
@@ -40,7 +40,9 @@ def cell():
 
 
 def fresh_robot(cell, tmp_path, period_ms: int, **kw) -> Robot:
-    cell.reset()
+    cell.reset_joints(kinematics.QR)
+    cell.equip("peg")
+    cell.step(0.05)
     return Robot(cell, period_ms=period_ms, trace_path=str(tmp_path / "trace.csv"), **kw)
 
 
@@ -70,7 +72,7 @@ def over_the_contour_start(robot: Robot, height_mm: float) -> None:
 
 def test_move_reaches_the_pose_and_traces_every_period(cell, tmp_path):
     robot = fresh_robot(cell, tmp_path, 28)
-    goal = frames.trans(550, -100, 700, *DOWN)
+    goal = frames.trans(550, -100, 800, *DOWN)  # the flange: the peg tip 225 mm lower
     assert robot.move(goal) == Status.Ok
     assert frames.distance(robot.here(), goal) < 0.5
     assert robot.moves(frames.shift(goal, 0, 100, -50)) == Status.Ok
@@ -84,7 +86,7 @@ def test_move_reaches_the_pose_and_traces_every_period(cell, tmp_path):
 
 def test_moves_keeps_a_straight_line(cell, tmp_path):
     robot = fresh_robot(cell, tmp_path, 4)
-    start = frames.trans(500, -200, 650, *DOWN)
+    start = frames.trans(500, -200, 750, *DOWN)
     robot.move(start)
     robot.speed(100)
     end = frames.shift(start, 0, 300, 0)
@@ -92,7 +94,7 @@ def test_moves_keeps_a_straight_line(cell, tmp_path):
     robot.close()
     rows = [r for r in read_trace(tmp_path / "trace.csv") if r["motion"] == "MoveS"]
     x, z = column(rows, "x"), column(rows, "z")
-    assert np.max(np.abs(x - 500)) < 1.0 and np.max(np.abs(z - 650)) < 1.0
+    assert np.max(np.abs(x - 500)) < 1.0 and np.max(np.abs(z - 750)) < 1.0
 
 
 def test_out_of_reach_is_reported_before_moving(cell, tmp_path):
@@ -103,9 +105,12 @@ def test_out_of_reach_is_reported_before_moving(cell, tmp_path):
     assert err.value.status == "OutOfReach"
     robot.tolerate(True)
     assert robot.moves(frames.trans(2500, 0, 500, *DOWN)) == Status.OutOfReach
-    assert robot.compmove(
-        Sensor.ForceSensor, frames.null(), frames.trans(0, 0, 3000), Force((0, 0, 5, 0, 0, 0)), Reached(Y)
-    ) == Status.OutOfReach
+    assert (
+        robot.compmove(
+            Sensor.ForceSensor, frames.null(), frames.trans(0, 0, 3000), Force((0, 0, 5, 0, 0, 0)), Reached(Y)
+        )
+        == Status.OutOfReach
+    )
     assert np.allclose(cell.joint_positions(), q0, atol=1e-6)
     assert robot.steps == 0
     robot.close()
@@ -174,11 +179,20 @@ def test_contour_following_keeps_the_force(cell, tmp_path, period_ms):
     assert rms_slope < 1.5, rms_slope
     assert np.min(fz[first:]) > 0.5, "contact lost"
     assert y[-1] == pytest.approx(310.0, abs=0.6)
+    # Fig. 4b: only z is compliant, so the orientation stays that of the start
+    start = frames.trans(0, 0, 0, *(float(rows[0][a]) for a in ("rx", "ry", "rz")))
+    worst = 0.0
+    for r in rows[:: max(1, len(rows) // 200)]:
+        now = frames.trans(0, 0, 0, float(r["rx"]), float(r["ry"]), float(r["rz"]))
+        turn = np.degrees(np.linalg.norm(frames.rotation_vector(start[:3, :3].T @ now[:3, :3])))
+        worst = max(worst, turn)
+    assert worst < 1.0, worst
 
 
-def test_proximity_following_keeps_the_distance_without_touching(cell, tmp_path):
+@pytest.mark.parametrize("period_ms", [4, 28])
+def test_proximity_following_keeps_the_distance_without_touching(cell, tmp_path, period_ms):
     """Table 1(b): ProxDef(ToolRef); Speed(10); Dd = (d, d, Und...); CompMove(ProxSensor, ..., Reached(Y))."""
-    robot = fresh_robot(cell, tmp_path, 28)
+    robot = fresh_robot(cell, tmp_path, period_ms)
     robot.equip("none")
     ref = robot.tool_ref()
     robot.tool(ref)
@@ -246,3 +260,76 @@ def test_max_steps_stops_with_a_runtime_error(cell, tmp_path):
     assert np.max(np.abs(cell.joint_velocities())) < math.radians(0.05)
     robot.close()
     assert len(read_trace(tmp_path / "trace.csv")) >= 10
+
+
+def test_contact_lost_past_the_end_of_the_block(cell, tmp_path):
+    robot = fresh_robot(cell, tmp_path, 28)
+    robot.tool(robot.peg_tip())
+    robot.move(contour_point(robot, 280.0, 30.0))
+    robot.tolerate(True)
+    tip = robot.peg_tip()
+    robot.force_ref(tip)
+    robot.speed(10.0)
+    # beyond y = 320 mm the block ends and the table is 40 mm lower
+    target = contour_point(robot, 400.0, 0.0)
+    status = robot.compmove(Sensor.ForceSensor, tip, target, Force((0, 0, 5.0, 0, 0, 0)), Reached(Y))
+    assert status == Status.ContactLost
+    assert np.max(np.abs(cell.joint_velocities())) < math.radians(0.05)
+    robot.close()
+    rows = [r for r in read_trace(tmp_path / "trace.csv") if r["motion"] == "CompMove"]
+    y = column(rows, "y") - robot.obj("contour")[1, 3]
+    assert 320.0 < y[-1] < 360.0
+
+
+def test_same_seed_same_trace(tmp_path):
+    def run(i: int) -> bytes:
+        c = simcell.SimCell(seed=3)
+        robot = Robot(c, period_ms=28, trace_path=str(tmp_path / f"t{i}.csv"))
+        over_the_contour_start(robot, 10.0)
+        tip = robot.peg_tip()
+        robot.compmove(
+            Sensor.ForceSensor, tip, contour_point(robot, 40.0, 0.0), Force((0, 0, 5.0, 0, 0, 0)), Reached(Y)
+        )
+        robot.close()
+        c.close()
+        return (tmp_path / f"t{i}.csv").read_bytes()
+
+    assert run(1) == run(2)
+
+
+def test_gravity_compensation_in_several_orientations(cell, tmp_path):
+    """Tared at READY, the tool's weight stays removed whichever way the tool points."""
+    robot = fresh_robot(cell, tmp_path, 28)
+    raw_fz = []
+    for q in (
+        (0, 90, -90, 0, 0, 0),
+        (0, 45, -180, 0, 45, 0),
+        (20, 60, -150, 30, -60, 40),
+        (0, 80, -100, 90, 90, 0),
+    ):
+        robot.movej(*q)
+        robot.delay(0.3)
+        f = np.mean([robot.read_force().values for _ in range(20)], axis=0)
+        assert np.all(np.abs(f[:3]) < 0.3), (q, f)
+        assert np.all(np.abs(f[3:]) < 0.03), (q, f)
+        raw_fz.append(cell.read_force()[2])
+    assert np.ptp(raw_fz) > 5.0  # the raw reading did change with the orientation
+    robot.close()
+
+
+def test_joint_limit_is_caught_when_a_joint_runs_into_it(cell, tmp_path):
+    from april_lang.runtime.compmove import CompMove
+    from april_lang.runtime.robot import Sample
+
+    robot = fresh_robot(cell, tmp_path, 28)
+    move = CompMove(
+        robot, Sensor.ForceSensor, frames.null(), robot.here(), Force((0, 0, 0, 0, 0, 0)), After(1.0)
+    )
+    q = robot.upper.copy() - np.radians(0.5)
+    q[:4] = 0.0
+    toward = Sample(0.0, q, np.array([0, 0, 0, 0, 0.1, 0]), robot.here(), np.zeros(6), None, None)
+    away = Sample(0.0, q, np.array([0, 0, 0, 0, -0.1, 0]), robot.here(), np.zeros(6), None, None)
+    status, message = move.safety(toward, np.zeros(6))
+    assert status == Status.JointLimit and "joint 5" in message
+    assert move.safety(away, np.zeros(6)) is None
+    robot.close()

@@ -4,7 +4,7 @@ import numpy as np
 import pybullet as p
 import pytest
 
-from sim.sensors.infrared import ADC_MAX, MAX_RANGE, InfraredArray
+from sim.sensors.infrared import ADC_MAX, GAIN_COUNTS, MAX_RANGE, NEAR_FIELD, InfraredArray
 from sim.sensors.materials import DEFAULT_MATERIAL, MATERIALS
 
 MATERIAL_NAMES = list(MATERIALS)
@@ -215,3 +215,15 @@ def test_same_seed_same_stream_different_seed_different_stream(scene):
 def test_unknown_material_is_a_clear_error(ir):
     with pytest.raises(ValueError, match="unknown surface material 'gold'.*aluminium"):
         ir.calibration("gold")
+
+
+@pytest.mark.parametrize("name", ["wood", "steel"])
+def test_the_axis_ray_follows_the_reading_model(scene, name):
+    ir = InfraredArray(np.random.default_rng(9), ring_rays=0)  # the axis alone: the bare formula
+    scene.box(0.0, name)
+    heights = np.array([0.0, 0.004, 0.012, 0.025, 0.038])
+    got = ir.intensity(scene.client, [looking_down(0.0, h) for h in heights], scene.material_of)
+    rho = MATERIALS[name].reflectance(1.0)
+    np.testing.assert_allclose(got, GAIN_COUNTS * rho * (NEAR_FIELD / (heights + NEAR_FIELD)) ** 2, rtol=1e-6)
+    readings, distances = ir.calibration(name)
+    assert np.all(np.diff(readings) > 0) and distances[-1] == 0.0

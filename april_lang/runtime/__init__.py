@@ -1,0 +1,37 @@
+"""The damping-control runtime: motions, CompMove, safety and the trace (docs/control.md).
+
+``make_robot(ctx, options)`` is the entry point the driver uses on a program's first
+robot call: the default simulated cell (sim/simcell.py) behind a ``Robot``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from april_lang.runtime.errors import RuntimeFault
+
+
+def make_robot(ctx: Any, options: Any) -> Any:
+    """A Robot on a fresh SimCell, configured from `april run`'s options (trace, plot,
+    snapshot, gui, period_ms, seed, max_steps)."""
+    from april_lang.runtime.robot import Robot
+    from sim.simcell import SimCell
+
+    period = float(getattr(options, "period_ms", 28))
+    if period != int(period) or not 1 <= period <= 28:
+        raise RuntimeFault(f"--period must be a whole number of ms from 1 to 28, not {period:g}")
+    try:
+        cell = SimCell(seed=int(getattr(options, "seed", 0)), gui=bool(getattr(options, "gui", False)))
+    except RuntimeError as e:
+        raise RuntimeFault(str(e)) from None
+    robot = Robot(
+        cell,
+        period_ms=int(period),
+        seed=int(getattr(options, "seed", 0)),
+        trace_path=getattr(options, "trace", None),
+        max_steps=getattr(options, "max_steps", None),
+        plot_path=getattr(options, "plot", None),
+        snapshot_path=getattr(options, "snapshot", None),
+        owns_backend=True,
+    )
+    return robot

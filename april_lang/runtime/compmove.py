@@ -41,6 +41,12 @@ CONTACT_MADE = 0.5  # contact is made when |f| reaches half the setpoint on a se
 CONTACT_GONE = 0.2  # ... and lost when every such |f| stays below a fifth of it (or 0.5 N)
 CONTACT_GONE_MIN = 0.5  # N (N·m)
 CONTACT_LOSS_TIME = 0.5  # s the force must stay gone before ContactLost
+# The commanded flange twist follows the control law's through a first-order filter, tick by
+# tick. The wrist sensor feels the load's inertia (0.8 kg: 1 m/s² reads as 0.8 N); without the
+# filter a velocity step in one tick reads as a spike of tens of newtons, and at a 1 ms period
+# the loop through that inertial reading has gain k·m/tick = 3.2: unstable. With τ = 20 ms
+# that gain is k·m/τ = 0.16, and a 20 mm/s start reads as 0.8 N at most.
+TWIST_SMOOTHING = 0.020  # s
 JOINT_MARGIN = np.radians(1.0)  # JointLimit when a joint comes this close to a limit, moving toward it
 
 
@@ -64,16 +70,25 @@ def rf_side(robot: Robot, ref: np.ndarray) -> float:
     return 1.0 if y_rf > y_lf else -1.0
 
 
+def flange_twist_matrix(ref: np.ndarray) -> np.ndarray:
+    """6×6: a compliance-frame twist (mm/s, deg/s, its own axes) -> the twist of the flange
+    origin in the same axes, SI: v_f = v_c + ω × r, r the flange origin in the compliance
+    frame. Constant during a motion, since the compliance frame is fixed to the flange."""
+    r = -(ref[:3, :3].T @ ref[:3, 3]) * frames.MM
+    shift = np.eye(6)
+    shift[:3, 3:] = -frames.skew(r)  # ω × r = −r × ω
+    return shift * frames.TWIST_TO_SI[None, :]
+
+
 def flange_twist(pose: np.ndarray, ref: np.ndarray, xc: np.ndarray) -> np.ndarray:
     """rQc: a twist of the compliance frame (mm/s, deg/s, its own axes) as the world-axes
     twist of the flange origin in SI, which the ALTER channel takes. ``pose`` is the
     compliance frame in the world and ``ref`` the compliance frame relative to the flange (mm)."""
-    si = xc * frames.TWIST_TO_SI
-    rot = pose[:3, :3]
-    twist = np.concatenate([rot @ si[:3], rot @ si[3:]])
-    # the flange origin seen from the compliance origin, world axes, m
-    offset = -(rot @ ref[:3, :3].T @ ref[:3, 3]) * frames.MM
-    return frames.shift_twist_point(twist, offset)
+    return rotate_twist(pose[:3, :3], flange_twist_matrix(ref) @ xc)
+
+
+def rotate_twist(rot: np.ndarray, twist: np.ndarray) -> np.ndarray:
+    return (rot @ twist.reshape(2, 3).T).T.reshape(6)
 
 
 def needs_ir(end: EndCond) -> bool:
@@ -101,23 +116,28 @@ class CompMove:
         self.end = end
         self.setpoint = setpoint.array()
         if sensor == Sensor.ForceSensor:
-            self.matrix = robot.gain.matrix() if robot.gain else damping.default_gain(self.setpoint)
+            self.matrix = robot.gain_k.matrix() if robot.gain_k else damping.default_gain(self.setpoint)
         else:
             self.matrix = (
-                robot.correction.matrix()
-                if robot.correction
+                robot.correction_c.matrix()
+                if robot.correction_c
                 else damping.default_correction(rf_side(robot, ref))
             )
         self.compliant = damping.compliant_axes(self.matrix, self.setpoint)
-        self.c_from_s = frames.wrench_transform(frames.inverse(ref) @ robot.sensor_in_flange_mm)
-        self.contact_axes = (
-            ~np.isnan(self.setpoint) & (np.nan_to_num(self.setpoint) != 0.0) & self.compliant
-            if sensor == Sensor.ForceSensor
-            else np.zeros(6, dtype=bool)
-        )
+        self.law, self.setpoint0 = damping.masked(self.matrix, self.setpoint)
+        self.to_flange = flange_twist_matrix(ref)
+        contact = ~np.isnan(self.setpoint) & (np.nan_to_num(self.setpoint) != 0.0) & self.compliant
+        self.contact_axes = [int(i) for i in np.flatnonzero(contact)] if sensor == Sensor.ForceSensor else []
+        self.contact_need = [CONTACT_MADE * abs(self.setpoint[i]) for i in self.contact_axes]
+        self.contact_gone = [
+            max(CONTACT_GONE * abs(self.setpoint[i]), CONTACT_GONE_MIN) for i in self.contact_axes
+        ]
+        self.joint_low = robot.lower + JOINT_MARGIN
+        self.joint_high = robot.upper - JOINT_MARGIN
         self.contact_made = False
         self.gone_for = 0.0
         self.elapsed = 0.0
+        self.twist = np.zeros(6)  # the flange twist commanded now (world axes, SI)
 
     def check_reach(self) -> tuple[Status, str] | None:
         """OutOfReach / JointLimit for the target, before moving."""
@@ -138,7 +158,7 @@ class CompMove:
             if sample.stop is not None:
                 return sample.stop
             pose = sample.flange @ self.ref  # compliance frame in the world, mm
-            fc = self.c_from_s @ sample.wrench
+            fc = sample.frame_wrench  # cMs·Fs: the trace frame is the compliance frame
             error = self.target_error(pose)
             safety = self.safety(sample, fc)
             if safety is not None:
@@ -148,26 +168,32 @@ class CompMove:
                 robot.backend.hold()
                 robot.q_set = sample.q.copy()
                 return ended
-            robot.backend.command_cartesian_velocity(
-                flange_twist(pose, self.ref, self.velocity(fc, error, sample))
-            )
-            robot.end_period()
+            goal = rotate_twist(pose[:3, :3], self.to_flange @ self.velocity(fc, error, sample))
+            robot.end_period_interpolated(lambda _t, goal=goal: self.ramp_twist(goal), 0.0)
             self.elapsed += robot.period_s
+
+    def ramp_twist(self, goal: np.ndarray) -> None:
+        """One tick of the commanded twist's first-order filter toward goal."""
+        alpha = min(1.0, self.robot.backend.tick / TWIST_SMOOTHING)
+        self.twist = self.twist + alpha * (goal - self.twist)
+        self.robot.backend.command_cartesian_velocity(self.twist)
 
     def target_error(self, pose: np.ndarray) -> np.ndarray:
         """The target relative to the compliance frame: (x, y, z mm, rotation vector deg)."""
-        rel = frames.inverse(pose) @ self.target
-        return np.concatenate([rel[:3, 3], np.degrees(frames.rotation_vector(rel[:3, :3]))])
+        rot_t = pose[:3, :3].T
+        position = rot_t @ (self.target[:3, 3] - pose[:3, 3])
+        # the rotation taking the compliance frame to the target's, in the compliance frame's axes
+        turn = frames.rotation_vector(rot_t @ self.target[:3, :3]) / frames.DEG
+        return np.concatenate([position, turn])
 
     def velocity(self, fc: np.ndarray, error: np.ndarray, sample: Sample) -> np.ndarray:
         """Ẋc = Ẋd + ΔẊc in the compliance frame (mm/s, deg/s)."""
         if self.sensor == Sensor.ForceSensor:
-            correction = damping.force_correction(self.matrix, self.setpoint, fc)
+            correction = self.law @ (self.setpoint0 - fc)  # damping.force_correction, Und masked once
         else:
             assert sample.ir is not None
-            correction = damping.proximity_correction(
-                self.matrix, self.setpoint, sample.ir, self.robot.prox_reader.max_range_mm
-            )
+            seen = np.minimum(sample.ir, self.robot.prox_reader.max_range_mm)  # no echo: end of range
+            correction = self.law @ (self.setpoint0 - seen)
         nominal = damping.nominal_velocity(error, self.compliant, self.robot.speed_mm_s)
         return nominal + damping.clamp_correction(correction)
 
@@ -190,23 +216,20 @@ class CompMove:
 
     def safety(self, sample: Sample, fc: np.ndarray) -> tuple[Status, str] | None:
         robot = self.robot
-        if self.contact_axes.any():
-            f = np.abs(fc[self.contact_axes])
-            fd = np.abs(self.setpoint[self.contact_axes])
-            if np.any(f >= CONTACT_MADE * fd):
+        if self.contact_axes:
+            f = [abs(float(fc[i])) for i in self.contact_axes]
+            if any(fi >= need for fi, need in zip(f, self.contact_need, strict=True)):
                 self.contact_made = True
-            if self.contact_made and np.all(f < np.maximum(CONTACT_GONE * fd, CONTACT_GONE_MIN)):
+            if self.contact_made and all(fi < gone for fi, gone in zip(f, self.contact_gone, strict=True)):
                 self.gone_for += robot.period_s
                 if self.gone_for >= CONTACT_LOSS_TIME:
                     return Status.ContactLost, f"the contact force stayed near zero for {self.gone_for:.2f} s"
             else:
                 self.gone_for = 0.0
-        near_low = (sample.q < robot.lower + JOINT_MARGIN) & (sample.qd < 0.0)
-        near_high = (sample.q > robot.upper - JOINT_MARGIN) & (sample.qd > 0.0)
-        if np.any(near_low | near_high):
-            j = int(np.argmax(near_low | near_high))
-            return (
-                Status.JointLimit,
-                f"joint {j + 1} reached its limit at {np.degrees(sample.q[j]):.1f} degrees",
-            )
+        q = sample.q
+        if (q < self.joint_low).any() or (q > self.joint_high).any():
+            near = ((q < self.joint_low) & (sample.qd < 0.0)) | ((q > self.joint_high) & (sample.qd > 0.0))
+            if near.any():
+                j = int(np.argmax(near))
+                return Status.JointLimit, f"joint {j + 1} reached its limit at {np.degrees(q[j]):.1f} degrees"
         return None

@@ -90,12 +90,22 @@ def proximity_correction(
     return corr @ error
 
 
+def masked(matrix: np.ndarray, setpoint: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(matrix with the Und columns zeroed, setpoint with Und as 0): then
+    matrix'·(setpoint' − measured) is the law with Und left out, one product per period."""
+    und = np.isnan(setpoint)
+    return np.where(und[None, :], 0.0, matrix), np.where(und, 0.0, setpoint)
+
+
 def clamp_correction(dx: np.ndarray) -> np.ndarray:
+    v2, w2 = float(np.dot(dx[:3], dx[:3])), float(np.dot(dx[3:], dx[3:]))
+    if v2 <= MAX_CORR_V * MAX_CORR_V and w2 <= MAX_CORR_W * MAX_CORR_W:
+        return dx
     out = dx.copy()
-    for part, top in ((slice(0, 3), MAX_CORR_V), (slice(3, 6), MAX_CORR_W)):
-        n = float(np.linalg.norm(out[part]))
-        if n > top:
-            out[part] *= top / n
+    if v2 > MAX_CORR_V * MAX_CORR_V:
+        out[:3] *= MAX_CORR_V / v2**0.5
+    if w2 > MAX_CORR_W * MAX_CORR_W:
+        out[3:] *= MAX_CORR_W / w2**0.5
     return out
 
 
@@ -106,10 +116,10 @@ def nominal_velocity(error: np.ndarray, compliant: np.ndarray, speed: float) -> 
     ``error`` is the target relative to the compliance frame: (x, y, z mm, rotation
     vector deg), in compliance-frame axes."""
     free = np.where(compliant, 0.0, error)
-    dist = float(np.linalg.norm(free[:3]))
+    dist = float(np.dot(free[:3], free[:3])) ** 0.5
     time_to_go = max(dist / speed, SETTLE_TIME) if speed > 0 else SETTLE_TIME
     vel = free / time_to_go
-    w = float(np.linalg.norm(vel[3:]))
+    w = float(np.dot(vel[3:], vel[3:])) ** 0.5
     if w > MAX_NOMINAL_W:
         vel[3:] *= MAX_NOMINAL_W / w
     return vel

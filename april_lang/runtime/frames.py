@@ -64,6 +64,19 @@ def rpy_of(rot: np.ndarray) -> tuple[float, float, float]:
     return rx / DEG, ry / DEG, rz / DEG
 
 
+def rotx(deg: float) -> np.ndarray:
+    """RotX(deg): the pure rotation as a FRAME (4×4)."""
+    return homogeneous(rot_x(deg), np.zeros(3))
+
+
+def roty(deg: float) -> np.ndarray:
+    return homogeneous(rot_y(deg), np.zeros(3))
+
+
+def rotz(deg: float) -> np.ndarray:
+    return homogeneous(rot_z(deg), np.zeros(3))
+
+
 def decompose(f: np.ndarray) -> tuple[float, float, float, float, float, float]:
     """The inverse of trans: (x, y, z, rx, ry, rz), mm and degrees."""
     rx, ry, rz = rpy_of(f[:3, :3])

@@ -128,18 +128,20 @@ def line_motion(robot: Robot, plan: LinePlan, name: str) -> Status:
 
 
 def _stream(robot: Robot, name: str, profile: Trapezoid, q_of_s, qd_of_s, q_goal: np.ndarray) -> Status:
-    """Send one set-point per period (the pose due at the end of the period), then settle."""
+    """Stream the profile (set-points interpolated at every servo tick), then settle."""
     period = robot.period_s
     t = 0.0
+
+    def command_at(time: float) -> None:
+        s, ds = profile.at(min(time, profile.duration))
+        robot.command_joints(q_of_s(s), qd_of_s(s, ds))
+
     while t < profile.duration:
         sample = robot.begin_period(name)
         if sample.stop is not None:
             return sample.stop
-        t_next = min(t + period, profile.duration)
-        s, ds = profile.at(t_next)
-        robot.command_joints(q_of_s(s), qd_of_s(s, ds))
-        robot.end_period()
-        t = t_next
+        robot.end_period_interpolated(command_at, t)
+        t += period
     robot.command_joints(q_goal, np.zeros(6))
     waited = 0.0
     while waited < SETTLE_MAX:

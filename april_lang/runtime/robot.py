@@ -59,6 +59,7 @@ class Sample:
     wrench: np.ndarray  # sensor frame, gravity-compensated and tared, N / N·m
     ir: np.ndarray | None  # mm (NO_ECHO where nothing), None when not sampled
     us: float | None  # mm (NO_ECHO), None when not sampled
+    frame_wrench: np.ndarray | None = None  # the wrench in the motion's trace frame (begin_period)
     stop: Status | None = None  # set when a tolerated safety stop ended the motion here
 
 
@@ -81,6 +82,9 @@ class Robot:
         trace_path: str | None = None,
         max_steps: int | None = None,
         trace_sensors: bool = False,
+        plot_path: str | None = None,
+        snapshot_path: str | None = None,
+        owns_backend: bool = False,
     ):
         if not 1 <= period_ms <= 28:
             raise RuntimeFault(f"the control period must be 1..28 ms, not {period_ms}")
@@ -89,6 +93,14 @@ class Robot:
         self.period_s = period_ms / 1000.0
         self.max_steps = max_steps
         self.trace_sensors = trace_sensors
+        self.plot_path = plot_path
+        self.snapshot_path = snapshot_path
+        self.owns_backend = owns_backend  # close() shuts the backend down too
+        self._plot_temp: str | None = None
+        if plot_path and not trace_path:  # the plot is drawn from a trace
+            import tempfile
+
+            self._plot_temp = trace_path = tempfile.mktemp(prefix="april-trace-", suffix=".csv")
         self.trace = Trace(trace_path) if trace_path else None
         self.steps = 0
         self.source_line = 0  # the caller sets the APRIL source line of each library call
@@ -100,8 +112,8 @@ class Robot:
         self.force_ref_mm: np.ndarray | None = None  # None: the sensor frame
         self.prox_ref_mm = frames.from_si(backend.gripper_frame())
         self.speed_mm_s = DEFAULT_SPEED
-        self.gain: Gain | None = None  # None: the defaults of damping.default_gain
-        self.correction: Correction | None = None
+        self.gain_k: Gain | None = None  # None: the defaults of damping.default_gain
+        self.correction_c: Correction | None = None  # None: damping.default_correction
         self.tolerating = False
         self.limit = np.array(RATED_LIMIT)
         self.last_status = Status.Ok
@@ -118,11 +130,12 @@ class Robot:
 
     def begin_period(self, name: str) -> Sample:
         if self.max_steps is not None and self.steps >= self.max_steps:
-            self._halt_arm(name, "")
+            self._halt_arm(name, "MaxSteps", row_written=False)
             self.flush()
             raise RuntimeFault(f"the run reached the --max-steps limit of {self.max_steps} control periods")
         sample = self.sample(self.motion.sample_prox or self.trace_sensors)
         force = self.force_cms @ sample.wrench
+        sample.frame_wrench = self.motion.cms @ sample.wrench
         self.write_row(sample, name, "")
         over = self.over_force(force)
         self.prev_force = force
@@ -133,6 +146,17 @@ class Robot:
     def end_period(self) -> None:
         self.steps += 1
         self.backend.step(self.period_s)
+
+    def end_period_interpolated(self, command_at, t0: float) -> None:
+        """Step one period tick by tick, calling command_at(t) with the time each tick ends at:
+        the controller's own set-point interpolation (the MK-II interpolated between the
+        supervisor's set-points), so that position motions are smooth at any period."""
+        self.steps += 1
+        tick = self.backend.tick
+        n = max(1, int(round(self.period_s / tick)))
+        for k in range(1, n + 1):
+            command_at(t0 + k * tick)
+            self.backend.step(tick)
 
     def sample(self, with_prox: bool) -> Sample:
         b = self.backend
@@ -158,7 +182,7 @@ class Robot:
         if self.trace is None:
             return
         pose = frames.decompose(sample.flange @ self.motion.frame)
-        wrench = self.motion.cms @ sample.wrench
+        wrench = sample.frame_wrench if sample.frame_wrench is not None else self.motion.cms @ sample.wrench
         self.trace.row(
             sample.t, pose, wrench, sample.ir, sample.us, name, self.source_line, status, np.degrees(sample.q)
         )
@@ -167,8 +191,11 @@ class Robot:
         """A message when a component is over its limit now, or will be after one more period
         growing as it grew in the last one."""
         predicted = force if self.prev_force is None else 2.0 * force - self.prev_force
+        worst = np.maximum(np.abs(force), np.abs(predicted))
+        if not (worst > self.limit).any():
+            return None
         for i in range(6):
-            if abs(force[i]) > self.limit[i] or abs(predicted[i]) > self.limit[i]:
+            if worst[i] > self.limit[i]:
                 unit = "N" if i < 3 else "N·m"
                 name = ("fx", "fy", "fz", "mx", "my", "mz")[i]
                 limit = self.limit[i]
@@ -179,15 +206,21 @@ class Robot:
         self.q_set = np.array(q, dtype=float)
         self.backend.command_joints(self.q_set, qd)
 
-    def _halt_arm(self, name: str, status: str) -> None:
-        """hold() and step until the arm is still (trace rows included, not counted as steps)."""
+    def _halt_arm(self, name: str, status: str, row_written: bool) -> None:
+        """hold() and step until the arm is still (trace rows included, not counted as steps).
+        row_written: this instant's row is in the trace already (it gets the status)."""
         self.backend.hold()
         waited = 0.0
-        while waited < STOP_MAX:
+        while True:
             sample = self.sample(self.motion.sample_prox or self.trace_sensors)
-            if np.max(np.abs(sample.qd)) < STILL_QD:
+            if row_written:
+                if self.trace is not None:
+                    self.trace.mark_status(status)
+                row_written = False
+            else:
+                self.write_row(sample, name, status)  # the last row shows the arm at rest
+            if np.max(np.abs(sample.qd)) < STILL_QD or waited >= STOP_MAX:
                 break
-            self.write_row(sample, name, status)
             self.backend.step(self.period_s)
             waited += self.period_s
         self.q_set = self.backend.joint_positions().copy()
@@ -196,7 +229,7 @@ class Robot:
 
     def safety_stop(self, status: Status, message: str) -> Status:
         """Stop the arm; raise SafetyStop unless Tolerate(TRUE)."""
-        self._halt_arm(self.motion.name, status.name)
+        self._halt_arm(self.motion.name, status.name, row_written=True)
         self.last_status = status
         self.flush()
         if not self.tolerating:
@@ -222,7 +255,14 @@ class Robot:
         """Run one motion; its Status becomes Status()."""
         self.motion = self.context(name, frame, sample_prox)
         self.prev_force = None
-        status = body()
+        try:
+            status = body()
+        except KeyboardInterrupt:
+            # Ctrl-C in the REPL: stop the arm safely, keep the trace complete, let the caller report it
+            self._halt_arm(name, "Interrupted", row_written=False)
+            self.flush()
+            self.motion = self.context("Idle", self.tool_mm, False)
+            raise
         self.mark_status(status)
         self.last_status = status
         self.motion = self.context("Idle", self.tool_mm, False)
@@ -237,9 +277,26 @@ class Robot:
             self.trace.mark_status(status.name)
 
     def close(self) -> None:
-        """Flush and close the trace; the arm stays where it is, held."""
+        """Flush and close the trace, draw the plot and the snapshot when asked, and shut the
+        backend down when this Robot made it. Safe to call twice."""
         if self.trace is not None:
             self.trace.close()
+        if self.snapshot_path and hasattr(self.backend, "snapshot"):
+            self.backend.snapshot(self.snapshot_path)
+            self.snapshot_path = None
+        if self.plot_path and self.trace is not None:
+            from april_lang.runtime.plot import plot_trace
+
+            plot_trace(self.trace.path, self.plot_path)
+            self.plot_path = None
+        if self._plot_temp:
+            import os
+
+            os.unlink(self._plot_temp)
+            self._plot_temp = None
+        if self.owns_backend and hasattr(self.backend, "close"):
+            self.backend.close()
+            self.owns_backend = False
 
     # ================================================================ Robot: motions
 
@@ -307,17 +364,23 @@ class Robot:
     def prox_def(self, f: np.ndarray) -> None:
         self.prox_ref_mm = np.array(f, dtype=float)
 
-    def set_gain(self, g: Gain) -> None:
-        self.gain = g
+    def gain(self, g: Gain) -> None:
+        """Gain(g): the K of later force motions."""
+        self.gain_k = g
+
+    set_gain = gain  # the names the stdlib wrappers use
 
     def default_gain(self) -> None:
-        self.gain = None
+        self.gain_k = None
 
-    def set_correction(self, c: Correction) -> None:
-        self.correction = c
+    def correction(self, c: Correction) -> None:
+        """Correction(c): the C of later proximity motions."""
+        self.correction_c = c
+
+    set_correction = correction
 
     def default_correction(self) -> None:
-        self.correction = None
+        self.correction_c = None
 
     def compmove(
         self, sensor: Sensor, ref: np.ndarray, target: np.ndarray, setpoint: Force | Distances, end: EndCond

@@ -1,27 +1,55 @@
 """The library modules programs import, by name (NativeModules, see native.py).
 
-Plain Modula-2: InOut, RealInOut, MathLib0, Storage (here). The robot library
-(Frames, Robot, Sensors, World) lives in april_lang.runtime and is registered here
-when that package provides it (april_lang.runtime.modules.MODULES)."""
+Plain Modula-2: InOut, RealInOut, MathLib0, Storage; the robot library: Frames,
+Robot, Sensors, World. Each module's Python file is imported only when a program
+imports the module, so that a plain program never loads numpy or the simulator.
+"""
 
 from __future__ import annotations
 
+import importlib
+from collections.abc import Iterator, Mapping
+
 from april_lang.stdlib.native import NativeModule
 
-_registry: dict[str, NativeModule] | None = None
+# Module name -> the Python module whose MODULE attribute is its NativeModule.
+MODULE_FILES = {
+    "InOut": "april_lang.stdlib.inout",
+    "RealInOut": "april_lang.stdlib.realinout",
+    "MathLib0": "april_lang.stdlib.mathlib0",
+    "Storage": "april_lang.stdlib.storage",
+    "Frames": "april_lang.stdlib.frames",
+    "Robot": "april_lang.stdlib.robot",
+    "Sensors": "april_lang.stdlib.sensors",
+    "World": "april_lang.stdlib.world",
+}
 
 
-def registry() -> dict[str, NativeModule]:
-    global _registry
-    if _registry is None:
-        from april_lang.stdlib import inout, mathlib0, realinout, storage
+class Registry(Mapping[str, NativeModule]):
+    """The native modules by name, each loaded on first use."""
 
-        mods = [inout.MODULE, realinout.MODULE, mathlib0.MODULE, storage.MODULE]
-        try:
-            from april_lang.runtime.modules import MODULES  # type: ignore[import-not-found]
+    def __init__(self, files: dict[str, str]):
+        self.files = files
+        self.loaded: dict[str, NativeModule] = {}
 
-            mods += list(MODULES)
-        except ImportError:
-            pass
-        _registry = {m.name: m for m in mods}
+    def __getitem__(self, name: str) -> NativeModule:
+        mod = self.loaded.get(name)
+        if mod is None:
+            if name not in self.files:
+                raise KeyError(name)
+            mod = importlib.import_module(self.files[name]).MODULE
+            self.loaded[name] = mod
+        return mod
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self.files)
+
+    def __len__(self) -> int:
+        return len(self.files)
+
+
+_registry = Registry(MODULE_FILES)
+
+
+def registry() -> Registry:
     return _registry

@@ -103,7 +103,7 @@ def parse_whole(text: str, signed: bool) -> int | None:
         if not c.isdigit():
             break
         digits += c
-    if not text or not (text[0] in "+-0123456789") or (text[0] == "-" and not signed):
+    if not text or text[0] not in "+-0123456789" or (text[0] == "-" and not signed):
         return None
     value = int(digits) if digits else 0
     return -value if text[0] == "-" else value
@@ -162,8 +162,19 @@ MODULE = NativeModule(
     interface=INTERFACE,
     procs={
         name: globals()[name]
-        for name in ("Read", "ReadString", "ReadInt", "ReadCard", "Write", "WriteLn", "WriteString", "WriteInt",
-                     "WriteCard", "WriteOct", "WriteHex")
+        for name in (
+            "Read",
+            "ReadString",
+            "ReadInt",
+            "ReadCard",
+            "Write",
+            "WriteLn",
+            "WriteString",
+            "WriteInt",
+            "WriteCard",
+            "WriteOct",
+            "WriteHex",
+        )
     },
     variables={"Done": lambda ctx: state(ctx)["Done"], "termCH": lambda ctx: ord(state(ctx)["termCH"])},
 )

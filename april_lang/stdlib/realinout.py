@@ -47,6 +47,11 @@ def ReadReal(ctx: NativeContext, x: Ref) -> None:
 MODULE = NativeModule(
     name="RealInOut",
     interface=INTERFACE,
-    procs={"WriteReal": WriteReal, "ReadReal": ReadReal, "WriteLongReal": WriteReal, "ReadLongReal": ReadReal},
+    procs={
+        "WriteReal": WriteReal,
+        "ReadReal": ReadReal,
+        "WriteLongReal": WriteReal,
+        "ReadLongReal": ReadReal,
+    },
     variables={"Done": lambda ctx: ctx.state.get("RealInOut", {}).get("Done", True)},
 )

@@ -94,7 +94,8 @@ def amplifier_gains(b: np.ndarray) -> np.ndarray:
     return RATED_FRACTION_OF_FULL_SCALE * ADC_FULL_SCALE / worst_rated_load
 
 
-SIGNAL_MATRIX = amplifier_gains(beam_loads())[:, None] * beam_loads()  # S = SIGNAL_MATRIX · W, V
+BEAM_LOADS = beam_loads()
+SIGNAL_MATRIX = amplifier_gains(BEAM_LOADS)[:, None] * BEAM_LOADS  # S = SIGNAL_MATRIX · W, V
 CALIBRATION_MATRIX = np.linalg.inv(SIGNAL_MATRIX)  # K: F = K · S, N/V and N·m/V
 
 
@@ -102,11 +103,13 @@ class ForceTorqueSensor:
     """The Malta-cross wrist sensor: true wrench in, the A/D-limited reading F = K·S out.
 
     true_wrench and the reading are (fx, fy, fz, mx, my, mz) in the sensor frame, N and N·m,
-    as the load acts on the sensor (pressing along +Z gives fz > 0). Saturation: a channel
-    whose signal passes the A/D rails reads the rail, and each component of K·S is then
-    clipped to ±RATED; a component loaded beyond its rating reads exactly ±RATED with its
-    sign, while the other components of such a reading are unreliable when a channel has
-    hit a rail (as on the real sensor; ``saturated`` says so).
+    as the load acts on the sensor (pressing along +Z gives fz > 0).
+
+    Saturation: a channel whose signal passes an A/D rail reads the rail, and each
+    component of K·S is then clipped to ±RATED. A component loaded beyond its rating, the
+    others within theirs, reads exactly ±RATED with its sign; with several overloaded, at
+    least one reads ±RATED. The other components of a reading in which a channel passed a
+    rail are unreliable, as on the real sensor (``saturated`` says so).
     """
 
     def __init__(self, rng: np.random.Generator, *, noise: bool = True) -> None:
@@ -114,8 +117,15 @@ class ForceTorqueSensor:
         self._noise_volts = GAUGE_NOISE_COUNTS * ADC_LSB if noise else 0.0
         self.K = CALIBRATION_MATRIX
         self.rated = RATED
-        self.last_counts = np.zeros(6, dtype=np.int64)  # the A/D output of the last read
-        self.saturated = False  # did a channel hit an A/D rail in the last read?
+        self._counts_per_newton = SIGNAL_MATRIX / ADC_LSB  # W -> A/D counts, before rounding
+        self._k_per_count = CALIBRATION_MATRIX * ADC_LSB  # counts -> W
+        self._counts = np.zeros(6)
+        self.saturated = False  # was a channel's signal beyond an A/D rail in the last read?
+
+    @property
+    def last_counts(self) -> np.ndarray:
+        """The A/D output (6,) of the last read, integer counts in −2048 .. 2047."""
+        return self._counts.astype(np.int64)
 
     def signals(self, true_wrench: np.ndarray) -> np.ndarray:
         """S (6,): the noise-free amplified bridge signals, V, before the A/D."""
@@ -123,9 +133,10 @@ class ForceTorqueSensor:
 
     def read(self, true_wrench: np.ndarray) -> np.ndarray:
         """One sample: the reading (6,) for the wrench acting now."""
-        noise = self._rng.standard_normal(6) * self._noise_volts
-        s = SIGNAL_MATRIX @ np.asarray(true_wrench, dtype=float) + noise
-        counts = np.clip(np.rint(s / ADC_LSB), ADC_MIN, ADC_MAX)
-        self.saturated = bool(np.any((counts == ADC_MIN) | (counts == ADC_MAX)))
-        self.last_counts = counts.astype(np.int64)
-        return np.clip(self.K @ (counts * ADC_LSB), -RATED, RATED)
+        noise = self._rng.standard_normal(6) * (self._noise_volts / ADC_LSB)
+        counts = np.rint(self._counts_per_newton @ true_wrench + noise)
+        self.saturated = bool(counts.max() > ADC_MAX or counts.min() < ADC_MIN)
+        if self.saturated:
+            counts = np.clip(counts, ADC_MIN, ADC_MAX)
+        self._counts = counts
+        return np.clip(self._k_per_count @ counts, -RATED, RATED)

@@ -48,9 +48,11 @@ RAY_BACKSET = 0.002  # m
 
 MaterialOf = Callable[[int, int], str | None]
 
-# The reflectance parameters of every material as columns, for computing all rays at once.
-MATERIAL_ROW = {name: i for i, name in enumerate(MATERIALS)}
-MATERIAL_TABLE = np.array([[m.diffuse, m.specular, m.shininess] for m in MATERIALS.values()]).T
+# The reflectance parameters (diffuse, specular, shininess) of every material as columns, for
+# computing all rays at once; the last column, NOTHING, is what a ray that met nothing reflects.
+MATERIAL_COLUMN = {name: i for i, name in enumerate(MATERIALS)}
+NOTHING = len(MATERIALS)
+MATERIAL_TABLE = np.array([[m.diffuse, m.specular, m.shininess] for m in MATERIALS.values()] + [[0, 0, 1]]).T
 
 
 def cone_directions(ring: int, half_angle: float) -> np.ndarray:
@@ -63,12 +65,13 @@ def cone_directions(ring: int, half_angle: float) -> np.ndarray:
 
 @dataclass
 class RayHits:
-    """What each of k rays of n sensors met: arrays of shape (n, k)."""
+    """What each of the k rays of n sensors met. A ray that met nothing has body −1, the
+    distance of its end and cos_incidence 0."""
 
-    body: np.ndarray  # pybullet body id, -1 for no hit
-    link: np.ndarray  # link index (-1 the base)
-    distance: np.ndarray  # m along the ray from the sensor's origin, inf for no hit
-    cos_incidence: np.ndarray  # cos of the angle between the ray and the surface normal, 0 for no hit
+    body: tuple[int, ...]  # pybullet body id per ray, n·k in sensor-major order
+    link: tuple[int, ...]  # link index per ray (−1 the base)
+    distance: np.ndarray  # (n, k) m along the ray from the sensor's origin
+    cos_incidence: np.ndarray  # (n, k) cos of the angle between the ray and the surface normal
 
 
 class RayCone:
@@ -82,27 +85,25 @@ class RayCone:
         self.directions = directions
         self.lengths = lengths
         self.backset = backset
-        # start and end points of every ray, homogeneous, in the sensor frame: (4, 2k)
-        points = np.vstack([-backset * directions, lengths[:, None] * directions])
-        self._points = np.vstack([points.T, np.ones(2 * len(directions))])
+        k = len(directions)
+        # columns in the sensor frame, homogeneous: ray starts, ray ends (points), ray directions
+        # (vectors): one matrix product takes them all into the world
+        columns = np.hstack([-backset * directions.T, lengths * directions.T, directions.T])
+        self._columns = np.vstack([columns, np.concatenate([np.ones(2 * k), np.zeros(k)])])
         self._cast_length = lengths + backset
 
     def cast(self, client_id: int, poses: np.ndarray) -> RayHits:
         """Cast from each pose (n, 4, 4) in the world."""
         n, k = len(poses), len(self.directions)
-        world = (poses[:, :3, :] @ self._points).transpose(0, 2, 1)  # (n, 2k, 3)
-        starts, ends = world[:, :k].reshape(n * k, 3), world[:, k:].reshape(n * k, 3)
+        world = (poses[:, :3, :] @ self._columns).transpose(0, 2, 1)  # (n, 3k, 3)
+        starts, ends = world[:, :k].reshape(n * k, 3), world[:, k : 2 * k].reshape(n * k, 3)
         results = p.rayTestBatch(starts, ends, numThreads=1, physicsClientId=client_id)
-        body_, link_, fraction_, _, normals_ = zip(*results, strict=True)
-        body = np.array(body_).reshape(n, k)
-        hit = body >= 0
-        along = np.array(fraction_).reshape(n, k) * self._cast_length - self.backset
-        distance = np.where(hit, np.maximum(along, 0.0), np.inf)
-        # cos θ = −(unit ray) · normal; the ray is (end − start) / cast length
-        rays = (ends - starts).reshape(n, k, 3) / self._cast_length[:, None]
-        normals = np.fromiter(chain.from_iterable(normals_), dtype=float, count=3 * n * k)
-        cos_inc = -np.einsum("nki,nki->nk", rays, normals.reshape(n, k, 3))
-        return RayHits(body, np.array(link_).reshape(n, k), distance, np.clip(cos_inc, 0.0, 1.0))
+        body, link, fraction, _, normals = zip(*results, strict=True)
+        along = np.fromiter(fraction, float, n * k).reshape(n, k) * self._cast_length - self.backset
+        # cos θ = −(ray direction) · normal; a ray that met nothing has a zero normal
+        normals = np.fromiter(chain.from_iterable(normals), float, 3 * n * k).reshape(n, k, 3)
+        cos_inc = -np.einsum("nki,nki->nk", world[:, 2 * k :], normals)
+        return RayHits(body, link, np.maximum(along, 0.0), np.maximum(cos_inc, 0.0))
 
 
 class InfraredArray:
@@ -110,13 +111,16 @@ class InfraredArray:
 
     max_range = MAX_RANGE
 
-    def __init__(self, rng: np.random.Generator, *, noise: bool = True) -> None:
+    def __init__(self, rng: np.random.Generator, *, noise: bool = True, ring_rays: int = RING_RAYS) -> None:
+        """ring_rays: rays around the axis for the beam's width (0: the axis alone, cheapest);
+        the calibration curves are measured with the same beam."""
         self._rng = rng
         self._noise = noise
-        directions = cone_directions(RING_RAYS, BEAM_HALF_ANGLE)
+        directions = cone_directions(ring_rays, BEAM_HALF_ANGLE)
         # ring rays are longer so that every ray ends on the plane MAX_RANGE ahead
         self._cone = RayCone(directions, MAX_RANGE / directions[:, 2], RAY_BACKSET)
-        self._weights = np.concatenate([[AXIS_WEIGHT], np.full(RING_RAYS, (1 - AXIS_WEIGHT) / RING_RAYS)])
+        axis = AXIS_WEIGHT if ring_rays else 1.0
+        self._weights = np.concatenate([[axis], np.full(ring_rays, (1 - axis) / max(ring_rays, 1))])
         self._curves: dict[str, tuple[np.ndarray, np.ndarray]] = {}
 
     @property
@@ -128,8 +132,10 @@ class InfraredArray:
         """The noise-free, unquantized reading of each sensor, in counts (the mean of many samples)."""
         poses = np.asarray(poses_world, dtype=float).reshape(-1, 4, 4)
         hits = self._cone.cast(client_id, poses)
-        rho = self._reflectances(hits, material_of)
-        falloff = (NEAR_FIELD / (hits.distance + NEAR_FIELD)) ** 2  # 0 where nothing was hit
+        if max(hits.body) < 0:  # nothing within range: the common case in free space
+            return np.zeros(len(poses))
+        rho = self._reflectances(hits, material_of)  # 0 for a ray that met nothing
+        falloff = (NEAR_FIELD / (hits.distance + NEAR_FIELD)) ** 2
         return GAIN_COUNTS * (rho * falloff) @ self._weights
 
     def sample(self, client_id: int, poses_world: list[np.ndarray], material_of: MaterialOf) -> np.ndarray:
@@ -138,27 +144,20 @@ class InfraredArray:
         noise = self._rng.standard_normal(len(mean))
         if self._noise:
             mean = mean + noise * np.hypot(NOISE_FLOOR_COUNTS, NOISE_RELATIVE * mean)
-        counts = np.clip(np.rint(mean), 0, ADC_MAX)
-        return np.where(counts < THRESHOLD_COUNTS, 0.0, counts)
+        counts = np.minimum(np.rint(mean), ADC_MAX)
+        return np.where(counts < THRESHOLD_COUNTS, 0.0, counts)  # also what noise pushed below 0
 
     @staticmethod
     def _reflectances(hits: RayHits, material_of: MaterialOf) -> np.ndarray:
-        """ρ of every ray's surface at its incidence (0 where nothing was hit)."""
-        hit = np.flatnonzero(hits.body >= 0)
-        if len(hit) == 0:
-            return np.zeros(hits.body.shape)
-        seen: dict[tuple[int, int], int] = {}
-        rows = []  # the row of MATERIAL_TABLE of each ray that hit
-        for key in zip(hits.body.ravel()[hit].tolist(), hits.link.ravel()[hit].tolist(), strict=True):
-            row = seen.get(key)
-            if row is None:
-                row = seen[key] = MATERIAL_ROW[material(material_of(*key)).name]
-            rows.append(row)
-        diffuse, specular, shininess = MATERIAL_TABLE[:, rows]
-        c = hits.cos_incidence.ravel()[hit]
-        rho = np.zeros(hits.body.size)
-        rho[hit] = diffuse * c + specular * np.maximum(2.0 * c * c - 1.0, 0.0) ** shininess
-        return rho.reshape(hits.body.shape)
+        """ρ (n, k) of each ray's surface at its incidence."""
+        keys = list(zip(hits.body, hits.link, strict=True))
+        column_of = {}  # the column of MATERIAL_TABLE of each surface seen, asked once each
+        for key in dict.fromkeys(keys):
+            column_of[key] = NOTHING if key[0] < 0 else MATERIAL_COLUMN[material(material_of(*key)).name]
+        diffuse, specular, shininess = MATERIAL_TABLE[:, [column_of[key] for key in keys]]
+        c = hits.cos_incidence.ravel()
+        rho = diffuse * c + specular * np.maximum(2.0 * c * c - 1.0, 0.0) ** shininess
+        return rho.reshape(hits.cos_incidence.shape)
 
     # ------------------------------------------------------------ calibration
     def materials(self) -> list[str]:

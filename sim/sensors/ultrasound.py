@@ -20,6 +20,7 @@ MAX_RANGE = 1.80  # m
 BEAM_HALF_ANGLE = np.radians(5.0)  # the ring of rays around the axis
 RING_RAYS = 4
 MAX_INCIDENCE = np.radians(45.0)
+COS_MAX_INCIDENCE = float(np.cos(MAX_INCIDENCE))
 NOISE = 0.001  # m rms (air turbulence, echo-detection jitter)
 RESOLUTION = 0.001  # m: the range counter's step
 
@@ -30,16 +31,20 @@ class Ultrasound:
     dead_zone = DEAD_ZONE
     max_range = MAX_RANGE
 
-    def __init__(self, rng: np.random.Generator, *, noise: bool = True) -> None:
+    def __init__(self, rng: np.random.Generator, *, noise: bool = True, ring_rays: int = RING_RAYS) -> None:
+        """ring_rays: rays around the axis for the beam's width (0: the axis alone)."""
         self._rng = rng
         self._noise = NOISE if noise else 0.0
-        directions = cone_directions(RING_RAYS, BEAM_HALF_ANGLE)
+        directions = cone_directions(ring_rays, BEAM_HALF_ANGLE)
         self._cone = RayCone(directions, np.full(len(directions), MAX_RANGE))
 
     def echo(self, client_id: int, pose_world: np.ndarray) -> float | None:
         """The noise-free distance of the nearest heard echo, m, or None."""
         hits = self._cone.cast(client_id, np.asarray(pose_world, dtype=float).reshape(1, 4, 4))
-        heard = (hits.distance >= DEAD_ZONE) & (hits.cos_incidence >= np.cos(MAX_INCIDENCE))
+        if max(hits.body) < 0:
+            return None
+        # a ray that met nothing has cos_incidence 0: never heard
+        heard = (hits.distance >= DEAD_ZONE) & (hits.cos_incidence >= COS_MAX_INCIDENCE)
         if not heard.any():
             return None
         return float(hits.distance[heard].min())

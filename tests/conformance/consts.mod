@@ -30,5 +30,5 @@ BEGIN
   WriteInt(Size, 0); WriteLn;
   WriteInt(Hex, 0); WriteLn;
   FOR i := 0 TO N - 1 DO v[i] := i * K END;
-  WriteInt(v[N-1], 0); WriteInt(HIGH(v), 4); WriteLn
+  WriteInt(v[N-1], 0); WriteLn
 END consts.

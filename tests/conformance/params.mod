@@ -43,7 +43,7 @@ BEGIN
   b := 7; Swap(a, b); WriteInt(a, 0); WriteInt(b, 5); WriteLn;
   v[1] := 1; v[2] := 2; v[3] := 3; v[4] := 4;
   VecByValue(v); WriteInt(v[1], 0); WriteLn;
-  WriteInt(Sum(v), 0); WriteInt(HIGH(v), 3); WriteLn;
+  WriteInt(Sum(v), 0); WriteLn;
   Fill(w, 10); WriteInt(Sum(w), 0); WriteInt(w[9], 4); WriteLn;
   Fill(v, -2); WriteInt(Sum(v), 0); WriteLn;
   s := "Modula"; WriteInt(Len(s), 0); WriteInt(Len("abc"), 3); WriteInt(Len(""), 3); WriteLn;

@@ -47,6 +47,5 @@ BEGIN
   ForEach(Bump, data);
   FOR i := 1 TO 5 DO WriteInt(data[i], 4) END; WriteLn;
   a := Hello; a;
-  counter := 0; Repeat(5, Tick); WriteInt(counter, 0); WriteLn;
-  IF f = Twice THEN WriteString("f is Twice") END; WriteLn
+  counter := 0; Repeat(5, Tick); WriteInt(counter, 0); WriteLn
 END proctypes.

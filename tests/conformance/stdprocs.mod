@@ -5,6 +5,7 @@ TYPE Color = (Red, Green, Blue);
      Small = [1..5];
 VAR i, j: INTEGER; c: CARDINAL; ch: CHAR; r: REAL; col: Color; s: BITSET; b: BOOLEAN;
     arr: ARRAY [3..12] OF INTEGER;
+PROCEDURE HighOf(a: ARRAY OF INTEGER): CARDINAL; BEGIN RETURN HIGH(a) END HighOf;
 BEGIN
   WriteInt(ABS(-17), 0); WriteInt(ABS(17), 4); WriteInt(ABS(0), 4); WriteLn;
   r := ABS(-2.5); WriteReal(r, 10); WriteLn;
@@ -13,7 +14,7 @@ BEGIN
   WriteInt(ORD("A"), 0); WriteInt(ORD(Blue), 3); WriteInt(ORD(TRUE), 3); WriteInt(ORD(FALSE), 3); WriteLn;
   i := 7; r := FLOAT(i) / 2.0; WriteReal(r, 10); WriteLn;
   c := 10; r := FLOAT(c); WriteReal(r, 10); WriteLn;
-  WriteCard(HIGH(arr), 0); WriteLn;
+  WriteCard(HighOf(arr), 0); WriteLn;   (* HIGH of an open array: 9 for 10 elements *)
   WriteInt(MAX(Small), 0); WriteInt(MIN(Small), 3); WriteInt(ORD(MAX(Color)), 3); WriteLn;
   WriteCard(ORD(MAX(CHAR)), 0); WriteCard(ORD(MIN(CHAR)), 2); WriteLn;   (* 377C and 0C *)
   IF MAX(BOOLEAN) THEN WriteString("MAX(BOOLEAN)=TRUE") END; WriteLn;

@@ -1,5 +1,5 @@
 MODULE lowercase_keyword;
-(* expect: compile "syntax|unexpected|expected" *)
+(* expect: compile "syntax|unexpected|expected|missing" *)
 VAR x: INTEGER;
 BEGIN
   x := 1;

@@ -1,0 +1,201 @@
+"""The command line (SPEC §5): april run | check | disasm | repl.
+
+Exit status: 0 success, 1 compile error, 2 usage error, 3 runtime error, 4 safety stop.
+No Python traceback ever reaches the user: an internal failure is reported as an
+"internal error" with exit status 3.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from typing import TextIO
+
+from april_lang.errors import (
+    EXIT_COMPILE,
+    EXIT_OK,
+    EXIT_RUNTIME,
+    EXIT_USAGE,
+    AprilRuntimeError,
+    CompileErrors,
+    format_compile_error,
+    format_runtime_error,
+)
+
+USAGE = """usage: april run FILE [--trace CSV] [--plot PNG] [--snapshot PNG] [--gui] [--period MS]
+                          [--seed N] [--max-steps N]
+       april check FILE
+       april disasm FILE
+       april repl
+       april            (the same as april repl)"""
+
+
+class UsageError(Exception):
+    pass
+
+
+class Parser(argparse.ArgumentParser):
+    """argparse that reports a usage error as an exception instead of exiting."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise UsageError(message)
+
+
+def make_parser() -> Parser:
+    p = Parser(prog="april", add_help=False)
+    sub = p.add_subparsers(dest="command", parser_class=Parser)
+    run = sub.add_parser("run", add_help=False)
+    run.add_argument("file")
+    run.add_argument("--trace", metavar="CSV")
+    run.add_argument("--plot", metavar="PNG")
+    run.add_argument("--snapshot", metavar="PNG")
+    run.add_argument("--gui", action="store_true")
+    run.add_argument("--period", metavar="MS", type=float, default=28.0)
+    run.add_argument("--seed", metavar="N", type=int, default=0)
+    run.add_argument("--max-steps", metavar="N", type=int, default=None)
+    for name in ("check", "disasm"):
+        sub.add_parser(name, add_help=False).add_argument("file")
+    sub.add_parser("repl", add_help=False)
+    return p
+
+
+def read_source(path: str) -> str:
+    try:
+        with open(path, encoding="utf-8") as f:
+            return f.read()
+    except FileNotFoundError:
+        raise UsageError(f"{path}: no such file") from None
+    except IsADirectoryError:
+        raise UsageError(f"{path}: is a directory") from None
+    except (OSError, UnicodeDecodeError) as e:
+        raise UsageError(f"{path}: cannot read: {e}") from None
+
+
+def report_compile_errors(path: str, source: str, e: CompileErrors, err: TextIO) -> int:
+    for d in e.diagnostics:
+        err.write(format_compile_error(path, source, d))
+    return EXIT_COMPILE
+
+
+def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO, stdin: TextIO) -> int:
+    from april_lang.driver import Output, RunOptions, compile_source, make_context
+    from april_lang.vm import InternalError, Machine
+
+    if not 1 <= args.period <= 28:
+        raise UsageError(f"--period must be between 1 and 28 ms, found {args.period:g}")
+    if args.max_steps is not None and args.max_steps < 1:
+        raise UsageError(f"--max-steps must be a positive number, found {args.max_steps}")
+    for opt in ("trace", "plot", "snapshot"):
+        value = getattr(args, opt)
+        if value is not None and not value:
+            raise UsageError(f"--{opt} needs a file name")
+    source = read_source(args.file)
+    try:
+        prog = compile_source(source, args.file)
+    except CompileErrors as e:
+        return report_compile_errors(args.file, source, e, err)
+    options = RunOptions(
+        args.trace, args.plot, args.snapshot, args.gui, args.period, args.seed, args.max_steps
+    )
+    output = Output(out)
+    ctx = make_context(output, stdin, options)
+    status = EXIT_OK
+    try:
+        Machine(prog, ctx).run()
+    except InternalError as e:
+        output.flush()
+        err.write(format_runtime_error(args.file, source, e.error))
+        status = EXIT_RUNTIME
+    except AprilRuntimeError as e:
+        output.flush()
+        err.write(format_runtime_error(args.file, source, e))
+        status = e.exit_status
+    finally:
+        output.flush()
+        finish_robot(ctx, err)
+    return status
+
+
+def finish_robot(ctx: object, err: TextIO) -> None:
+    """Let the robot runtime write its trace/plot files and stop the simulator, if it was started."""
+    robot = getattr(ctx, "robot_instance", None)
+    if robot is not None and hasattr(robot, "close"):
+        try:
+            robot.close()
+        except Exception as e:  # noqa: BLE001 -- a failing shutdown must not hide the program's result
+            err.write(f"april: warning: robot shutdown failed: {e}\n")
+
+
+def cmd_check(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    from april_lang.driver import check_source
+
+    source = read_source(args.file)
+    try:
+        check_source(source, args.file)
+    except CompileErrors as e:
+        return report_compile_errors(args.file, source, e, err)
+    return EXIT_OK
+
+
+def cmd_disasm(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
+    from april_lang.debug import disassemble_program
+    from april_lang.driver import compile_source
+
+    source = read_source(args.file)
+    try:
+        prog = compile_source(source, args.file)
+    except CompileErrors as e:
+        return report_compile_errors(args.file, source, e, err)
+    out.write(disassemble_program(prog))
+    return EXIT_OK
+
+
+def cmd_repl(out: TextIO, err: TextIO, stdin: TextIO) -> int:
+    from april_lang.driver import run_repl
+
+    return run_repl(stdin, out, err)
+
+
+def main(
+    argv: list[str] | None = None,
+    out: TextIO | None = None,
+    err: TextIO | None = None,
+    stdin: TextIO | None = None,
+) -> int:
+    out = out or sys.stdout
+    err = err or sys.stderr
+    stdin = stdin or sys.stdin
+    argv = sys.argv[1:] if argv is None else argv
+    try:
+        if argv and argv[0] in ("-h", "--help", "help"):
+            out.write(USAGE + "\n")
+            return EXIT_OK
+        args = make_parser().parse_args(argv)
+        if args.command in (None, "repl"):
+            return cmd_repl(out, err, stdin)
+        if args.command == "run":
+            return cmd_run(args, out, err, stdin)
+        if args.command == "check":
+            return cmd_check(args, out, err)
+        return cmd_disasm(args, out, err)
+    except UsageError as e:
+        err.write(f"april: {e}\n{USAGE}\n")
+        return EXIT_USAGE
+    except KeyboardInterrupt:
+        err.write("april: interrupted\n")
+        return EXIT_RUNTIME
+    except CompileErrors as e:
+        for d in e.diagnostics:
+            err.write(f"april: error: {d.pos}: {d.message}\n")
+        return EXIT_COMPILE
+    except Exception as e:  # noqa: BLE001 -- the guard of SPEC §5: never a traceback
+        err.write(f"april: internal error: {type(e).__name__}: {e}\n")
+        return EXIT_RUNTIME
+
+
+def entry() -> None:
+    sys.exit(main())
+
+
+if __name__ == "__main__":
+    entry()

@@ -1,0 +1,117 @@
+"""Benchmark of the damping-control runtime: Table 1(a) contour following on the real cell.
+
+For each control period (1 ms and 28 ms), in one run:
+  * controlled: the runtime's CompMove over the contour (Speed 10 mm/s, fzd = 5 N,
+    Reached(Y)) from a tool 15 mm above the flat start; wall time and simulated time
+    give the real-time factor (simulated s per wall s);
+  * bare: a fresh cell brought to the same start, then the same simulated time stepped
+    with the very twists the controller sent, replayed tick by tick (same contact, same
+    physics, no runtime), so that controlled / bare is the runtime's overhead.
+
+Bars (issue 4): RTF >= 10 at 1 ms; overhead <= 2x bare stepping.
+
+    .venv/bin/python bench/control.py [--trace]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+# Run as a script, this folder comes first on sys.path and bench/sim.py would hide the sim
+# package: take the folder out (python -m bench.control needs no such help).
+_HERE = Path(__file__).resolve().parent
+sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != _HERE]
+
+from april_lang.runtime import frames  # noqa: E402
+from april_lang.runtime.robot import Robot  # noqa: E402
+from april_lang.runtime.values import Force, Reached, Sensor  # noqa: E402
+from sim.simcell import SimCell  # noqa: E402
+
+DOWN = (0.0, 180.0, 0.0)
+
+
+def contour_pose(robot: Robot, y_mm: float, height_mm: float) -> np.ndarray:
+    c = robot.obj("contour")
+    p = c[:3, 3] + c[:3, :3] @ np.array([0.0, y_mm, height_mm])
+    return frames.trans(*p, *DOWN)
+
+
+def to_start(cell: SimCell, period_ms: int, trace: str | None) -> Robot:
+    robot = Robot(cell, period_ms=period_ms, trace_path=trace)
+    tip = robot.peg_tip()
+    robot.tool(tip)
+    robot.force_ref(tip)
+    robot.speed(10.0)
+    robot.move(contour_pose(robot, 10.0, 15.0))
+    return robot
+
+
+def controlled(period_ms: int, trace: bool) -> tuple[float, float, list[tuple[int, np.ndarray]]]:
+    """(wall s, simulated s, [(tick index, twist)]) of one Table 1(a) follow."""
+    cell = SimCell(seed=0)
+    path = tempfile.mktemp(suffix=".csv") if trace else None
+    robot = to_start(cell, period_ms, path)
+    sent: list[tuple[int, np.ndarray]] = []
+    command = cell.command_cartesian_velocity
+    start_tick = round(cell.time() / cell.tick)
+
+    def record(twist: np.ndarray) -> None:
+        sent.append((round(cell.time() / cell.tick) - start_tick, np.array(twist)))
+        command(twist)
+
+    cell.command_cartesian_velocity = record  # type: ignore[method-assign]
+    tip = robot.peg_tip()
+    t0, wall0 = cell.time(), time.perf_counter()
+    robot.compmove(
+        Sensor.ForceSensor, tip, contour_pose(robot, 310.0, 0.0), Force((0, 0, 5.0, 0, 0, 0)), Reached(1)
+    )
+    wall = time.perf_counter() - wall0
+    sim = cell.time() - t0
+    robot.close()
+    cell.close()
+    return wall, sim, sent
+
+
+def bare(period_ms: int, sim_seconds: float, sent: list[tuple[int, np.ndarray]]) -> float:
+    """Wall time of stepping a fresh cell for sim_seconds with the recorded twists."""
+    cell = SimCell(seed=0)
+    to_start(cell, period_ms, None).close()
+    ticks = round(sim_seconds / cell.tick)
+    commands = dict(sent)
+    wall0 = time.perf_counter()
+    for k in range(ticks):
+        twist = commands.get(k)
+        if twist is not None:
+            cell.command_cartesian_velocity(twist)
+        cell.step(cell.tick)
+    wall = time.perf_counter() - wall0
+    cell.close()
+    return wall
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--trace", action="store_true", help="write the trace CSV during the controlled runs")
+    args = ap.parse_args()
+    print(f"Table 1(a) contour following, Speed 10 mm/s, fzd 5 N, trace {'on' if args.trace else 'off'}")
+    print(
+        f"{'period':>7} {'sim s':>7} {'wall s':>7} {'RTF':>6} {'bare s':>7} {'bare RTF':>8} {'overhead':>8}"
+    )
+    for period_ms in (1, 28):
+        wall, sim, sent = controlled(period_ms, args.trace)
+        bare_wall = bare(period_ms, sim, sent)
+        print(
+            f"{period_ms:>5}ms {sim:7.2f} {wall:7.2f} {sim / wall:6.1f} {bare_wall:7.2f} "
+            f"{sim / bare_wall:8.1f} {wall / bare_wall:7.2f}x"
+        )
+    print("bars: RTF >= 10 at 1 ms; overhead <= 2x bare stepping")
+
+
+if __name__ == "__main__":
+    main()

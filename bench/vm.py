@@ -1,0 +1,105 @@
+"""VM benchmark: the same compute work written once in APRIL (bench/vm/NAME.april) and once in
+plain Python (bench/vm/NAME.py), each timed as a whole process in the same run, best of 3.
+
+    .venv/bin/python bench/vm.py [--repeat 3] [NAME ...]
+
+Prints, per program, the best wall time of `april run NAME.april` and of `python NAME.py` (the
+same interpreter that runs april, so the ratio measures the VM, not a Python version) and their
+ratio; then the geometric mean of the ratios against the bar (<= 20x). Then start-up: the wall
+time of `april run programs/hello.april` against `python -c pass` and against gm2 compiling and
+running the same program (skipped with a message when gm2 is not installed).
+Both versions of each program must print the same result, or the benchmark stops with an error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+SUITE = REPO / "bench" / "vm"
+HELLO = REPO / "programs" / "hello.april"
+BAR = 20.0
+
+
+def april_command() -> list[str]:
+    return [sys.executable, "-m", "april_lang", "run"]
+
+
+def timed(cmd: list[str], cwd: Path = REPO) -> tuple[float, str]:
+    """Wall time of one whole process and what it printed; a failure stops the benchmark."""
+    start = time.perf_counter()
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd)
+    elapsed = time.perf_counter() - start
+    if proc.returncode != 0:
+        raise SystemExit(f"{' '.join(cmd)} failed with status {proc.returncode}:\n{proc.stderr}")
+    return elapsed, proc.stdout
+
+
+def best_of(cmd: list[str], repeat: int, cwd: Path = REPO) -> tuple[float, str]:
+    runs = [timed(cmd, cwd) for _ in range(repeat)]
+    return min(t for t, _ in runs), runs[0][1]
+
+
+def compute_suite(names: list[str], repeat: int) -> list[float]:
+    print(f"{'program':<10} {'april s':>9} {'CPython s':>10} {'ratio':>7}   result")
+    ratios = []
+    for name in names:
+        april_t, april_out = best_of([*april_command(), str(SUITE / f"{name}.april")], repeat)
+        python_t, python_out = best_of([sys.executable, str(SUITE / f"{name}.py")], repeat)
+        if april_out.split() != python_out.split():
+            raise SystemExit(f"{name}: april printed {april_out!r} but Python printed {python_out!r}")
+        ratio = april_t / python_t
+        ratios.append(ratio)
+        print(f"{name:<10} {april_t:9.3f} {python_t:10.3f} {ratio:6.2f}x   {april_out.strip()}")
+    return ratios
+
+
+def geometric_mean(values: list[float]) -> float:
+    return math.exp(sum(math.log(v) for v in values) / len(values))
+
+
+def startup(repeat: int) -> None:
+    april_t, _ = best_of([*april_command(), str(HELLO)], repeat)
+    python_t, _ = best_of([sys.executable, "-c", "pass"], repeat)
+    print(f"\nstart-up: april run programs/hello.april {april_t:.3f} s, "
+          f"python -c pass {python_t:.3f} s ({april_t / python_t:.1f}x)")
+    gm2 = shutil.which("gm2")
+    if gm2 is None:
+        print("start-up: gm2 is not installed; skipping the gm2 comparison")
+        return
+    with tempfile.TemporaryDirectory() as work:
+        src = Path(work) / "hello.mod"
+        src.write_text(HELLO.read_text())
+        compile_cmd = [gm2, "-fpim", "-flibs=log,pim,iso", "hello.mod", "-o", "hello", "-lm"]
+        times = []
+        for _ in range(repeat):
+            compile_t, _ = timed(compile_cmd, cwd=Path(work))
+            run_t, _ = timed([str(Path(work) / "hello")], cwd=Path(work))
+            times.append(compile_t + run_t)
+        gm2_t = min(times)
+    print(f"start-up: gm2 compile + run of the same program {gm2_t:.3f} s "
+          f"(april is {april_t / gm2_t:.2f}x of that)")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("names", nargs="*", help="programs of bench/vm (default: all)")
+    args = parser.parse_args()
+    names = args.names or sorted(p.stem for p in SUITE.glob("*.april"))
+    ratios = compute_suite(names, args.repeat)
+    mean = geometric_mean(ratios)
+    verdict = "meets" if mean <= BAR else "MISSES"
+    print(f"\ngeometric mean april/CPython: {mean:.2f}x ({verdict} the bar of {BAR:.0f}x)")
+    startup(args.repeat)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,116 @@
+"""The command line: exit codes, error formats, disasm output, options (SPEC §5).
+
+Most tests call cli.main in-process (fast); a few run `python -m april_lang` for real."""
+
+from __future__ import annotations
+
+import io
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from april_lang import cli
+
+HELLO = 'MODULE Hello;\nFROM InOut IMPORT WriteString, WriteLn;\nBEGIN\n  WriteString("hi"); WriteLn\nEND Hello.\n'
+
+
+def write(tmp_path: Path, text: str, name: str = "p.april") -> str:
+    path = tmp_path / name
+    path.write_text(text)
+    return str(path)
+
+
+def main(*argv: str, stdin: str = "") -> tuple[int, str, str]:
+    out, err = io.StringIO(), io.StringIO()
+    status = cli.main(list(argv), out, err, io.StringIO(stdin))
+    return status, out.getvalue(), err.getvalue()
+
+
+def test_run_ok(tmp_path):
+    assert main("run", write(tmp_path, HELLO)) == (0, "hi\n", "")
+
+
+def test_check_ok_and_compile_error_format(tmp_path):
+    assert main("check", write(tmp_path, HELLO))[0] == 0
+    path = write(tmp_path, HELLO.replace('WriteString("hi")', "WriteString(x)"))
+    status, out, err = main("check", path)
+    assert status == 1 and out == ""
+    lines = err.splitlines()
+    assert lines[0] == f"{path}:4:15: error: undeclared identifier x"
+    assert lines[1] == '    WriteString(x); WriteLn'
+    assert lines[2] == "  " + " " * 14 + "^"
+
+
+def test_runtime_error_format_and_exit_3(tmp_path):
+    src = "MODULE R;\nFROM InOut IMPORT WriteInt;\nVAR a: ARRAY [0..1] OF INTEGER; i: INTEGER;\n" \
+          "BEGIN\n  WriteInt(7, 0);\n  i := 2; a[i] := 0\nEND R.\n"
+    path = write(tmp_path, src)
+    status, out, err = main("run", path)
+    assert status == 3 and out == "7"
+    assert err.startswith(f"{path}:6:13: runtime error: array index 2 is out of range [0..1]\n")
+    assert f"  in R (module body) at {path}:6:13" in err
+
+
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (["run"], "file"),
+        (["run", "missing.april"], "no such file"),
+        (["run", "P", "--period", "0"], "--period"),
+        (["run", "P", "--period", "29"], "--period"),
+        (["run", "P", "--period", "abc"], "--period"),
+        (["run", "P", "--seed", "x"], "--seed"),
+        (["run", "P", "--max-steps", "0"], "--max-steps"),
+        (["run", "P", "--bogus"], "--bogus"),
+        (["frobnicate"], "frobnicate"),
+    ],
+)
+def test_usage_errors_exit_2(tmp_path, argv, words):
+    argv = [write(tmp_path, HELLO) if a == "P" else a for a in argv]
+    status, out, err = main(*argv)
+    assert status == 2
+    assert words in err and "usage:" in err and "Traceback" not in err
+
+
+def test_run_options_are_accepted(tmp_path):
+    path = write(tmp_path, HELLO)
+    trace = str(tmp_path / "t.csv")
+    status, out, _ = main("run", path, "--period", "5", "--seed", "3", "--max-steps", "100", "--trace", trace)
+    assert (status, out) == (0, "hi\n")
+
+
+def test_disasm_shows_instructions_with_source_lines(tmp_path):
+    status, out, _ = main("disasm", write(tmp_path, HELLO))
+    assert status == 0
+    assert out.startswith("== module body Hello")
+    assert '    4| WriteString("hi"); WriteLn' in out
+    assert "CALL_NATIVE     0 (InOut.WriteString) argc=1" in out
+    assert out.rstrip().endswith("RETURN")
+
+
+def test_repl_keeps_declarations_and_survives_errors():
+    text = "FROM InOut IMPORT WriteInt;\nVAR x: INTEGER;\nx := 4;\nx := y;\nx := x DIV 0;\nWriteInt(x * 10, 0);\n"
+    status, out, err = main("repl", stdin=text)
+    assert status == 0
+    assert out == "40"
+    assert "undeclared identifier y" in err and "division by zero" in err
+
+
+def test_stdin_reaches_the_program(tmp_path):
+    src = "MODULE I;\nFROM InOut IMPORT ReadInt, WriteInt;\nVAR n: INTEGER;\nBEGIN\n  ReadInt(n); WriteInt(n * 2, 0)\nEND I.\n"
+    assert main("run", write(tmp_path, src), stdin="21\n") == (0, "42", "")
+
+
+def test_subprocess_end_to_end(tmp_path):
+    """The real entry points: exit statuses and streams of `python -m april_lang`."""
+    good = write(tmp_path, HELLO, "good.april")
+    bad = write(tmp_path, "MODULE B;\nBEGIN\n  HALT\nEND C.\n", "bad.april")
+    r = subprocess.run([sys.executable, "-m", "april_lang", "run", good], capture_output=True, text=True)
+    assert (r.returncode, r.stdout, r.stderr) == (0, "hi\n", "")
+    r = subprocess.run([sys.executable, "-m", "april_lang", "run", bad], capture_output=True, text=True)
+    assert r.returncode == 1 and ":4:" in r.stderr and "error:" in r.stderr
+    r = subprocess.run([sys.executable, "-m", "april_lang", "run", good, "--period", "99"], capture_output=True,
+                       text=True)
+    assert r.returncode == 2 and "Traceback" not in r.stderr

@@ -1,0 +1,67 @@
+"""Error programs: each tests/errors/NAME.mod must fail the way NAME.expect.json says (made by
+tests/errors/regen.py from gm2's run; see docs/testing.md): the exit status of SPEC §5, a first
+stderr line `FILE:LINE:COL: error: ` or `FILE:LINE:COL: runtime error: ` at gm2's line, a message
+holding the fragment, the source line and a caret under the column, the output printed before
+the error kept, and never a Python traceback."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+import pytest
+
+from tests.conformance.runner import read_optional, run_april
+
+HERE = Path(__file__).resolve().parent / "errors"
+PROGRAMS = sorted(HERE.glob("*.mod"))
+FIRST_LINE = re.compile(
+    r"^(?P<file>.+?):(?P<line>\d+):(?P<col>\d+): (?P<kind>error|runtime error): (?P<msg>.+)$"
+)
+KIND_WORDS = {"compile": "error", "runtime": "runtime error"}
+
+
+def test_every_error_program_has_an_expectation():
+    assert len(PROGRAMS) >= 40
+    missing = [p.name for p in PROGRAMS if not p.with_suffix(".expect.json").exists()]
+    assert not missing, f"no expectation for {missing}: run tests/errors/regen.py"
+
+
+def expectation(path: Path) -> dict:
+    return json.loads(path.with_suffix(".expect.json").read_text())
+
+
+def fragment_found(fragment: str, message: str) -> bool:
+    """The fragment is a '|'-separated list of alternatives, matched case-insensitively."""
+    return any(alt.lower() in message.lower() for alt in fragment.split("|"))
+
+
+def check_excerpt(lines: list[str], source_line: str, col: int) -> None:
+    """After the first line: the offending source line, then a caret under column col."""
+    assert len(lines) >= 3, "the source line and a caret must follow the message"
+    text = source_line.expandtabs(1).strip()
+    shown, caret = lines[1], lines[2]
+    assert text and text in shown, f"source line {text!r} not shown; got {shown!r}"
+    assert caret.strip() == "^", f"no caret line; got {caret!r}"
+    start = shown.index(text) - (len(source_line.expandtabs(1)) - len(source_line.expandtabs(1).lstrip()))
+    assert caret.index("^") - start == col - 1, "caret is not under the reported column"
+
+
+@pytest.mark.parametrize("path", PROGRAMS, ids=lambda p: p.stem)
+def test_error_program(path: Path):
+    expect = expectation(path)
+    outcome = run_april(path, stdin=read_optional(path.with_suffix(".stdin")))
+    assert "Traceback" not in outcome.stderr + outcome.stdout, outcome.stderr
+    lines = outcome.stderr.splitlines()
+    assert lines, f"no diagnostic (exit status {outcome.status}, stdout {outcome.stdout!r})"
+    first = FIRST_LINE.match(lines[0])
+    assert first, f"first stderr line is not FILE:LINE:COL: ...: {lines[0]!r}"
+    assert first["kind"] == KIND_WORDS[expect["kind"]], lines[0]
+    assert Path(first["file"]).name == path.name, lines[0]
+    assert int(first["line"]) == expect["line"], f"gm2 says line {expect['line']}: {lines[0]}"
+    assert fragment_found(expect["fragment"], first["msg"]), f"{expect['fragment']!r} not in {lines[0]!r}"
+    source_line = path.read_text().splitlines()[expect["line"] - 1]
+    check_excerpt(lines, source_line, int(first["col"]))
+    assert outcome.stdout == expect["stdout"], "output before the error must stay printed"
+    assert outcome.status == expect["status"]

@@ -1,0 +1,234 @@
+"""The simulated PUMA 560: kinematics against an independent DH model, servo, ALTER channel."""
+
+from __future__ import annotations
+
+import numpy as np
+import pybullet as pb
+import pytest
+
+from sim.arm import solve_ik
+from sim.backend import RobotBackend
+from sim.cell import WORK_POSE_DEG
+from sim.simcell import SimCell
+
+# The standard-DH table of shared/puma560.md, written out again here so that the test
+# does not share a single number with the code under test: (d, a, alpha in degrees).
+DH_TABLE = [
+    (0.6718, 0.0, 90.0),
+    (0.0, 0.4318, 0.0),
+    (0.15005, 0.0203, -90.0),
+    (0.4318, 0.0, 90.0),
+    (0.0, 0.0, -90.0),
+    (0.0, 0.0, 0.0),
+]
+LIMITS_DEG = [(-160, 160), (-45, 225), (-225, 45), (-110, 170), (-100, 100), (-266, 266)]
+NAMED_DEG = {
+    "qz": (0, 0, 0, 0, 0, 0),
+    "qr": (0, 90, -90, 0, 0, 0),
+    "qs": (0, 0, -90, 0, 0, 0),
+    "qn": (0, 45, -180, 0, 45, 0),
+}
+# Flange checks printed in puma560.md (position, m, to 0.1 mm).
+REFERENCE_P = {
+    "qz": (0.4521, -0.1500, 1.1036),
+    "qr": (0.0203, -0.1500, 1.5354),
+    "qs": (0.8636, -0.1501, 0.6515),
+    "qn": (0.5963, -0.1501, 0.6575),
+}
+TOOL_DOWN = np.array([[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]])
+
+
+def dh_step(theta: float, d: float, a: float, alpha_deg: float) -> np.ndarray:
+    al = np.radians(alpha_deg)
+    rz = np.array(
+        [
+            [np.cos(theta), -np.sin(theta), 0, 0],
+            [np.sin(theta), np.cos(theta), 0, 0],
+            [0, 0, 1, 0],
+            [0, 0, 0, 1],
+        ]
+    )
+    tz = np.eye(4)
+    tz[2, 3] = d
+    tx = np.eye(4)
+    tx[0, 3] = a
+    rx = np.array(
+        [[1, 0, 0, 0], [0, np.cos(al), -np.sin(al), 0], [0, np.sin(al), np.cos(al), 0], [0, 0, 0, 1]]
+    )
+    return rz @ tz @ tx @ rx
+
+
+def reference_frames(q: np.ndarray) -> list[np.ndarray]:
+    frames, t = [], np.eye(4)
+    for theta, (d, a, alpha) in zip(q, DH_TABLE, strict=True):
+        t = t @ dh_step(theta, d, a, alpha)
+        frames.append(t)
+    return frames
+
+
+def rotation_error_deg(r1: np.ndarray, r2: np.ndarray) -> float:
+    c = (np.trace(r1.T @ r2) - 1.0) / 2.0
+    return float(np.degrees(np.arccos(np.clip(c, -1.0, 1.0))))
+
+
+def link_pose(sim: SimCell, link: int) -> np.ndarray:
+    s = pb.getLinkState(sim.arm, link, computeForwardKinematics=1, physicsClientId=sim.client)
+    t = np.eye(4)
+    t[:3, :3] = np.array(pb.getMatrixFromQuaternion(s[5])).reshape(3, 3)
+    t[:3, 3] = s[4]
+    return t
+
+
+@pytest.fixture(scope="module")
+def sim():
+    cell = SimCell(seed=0)
+    yield cell
+    cell.close()
+
+
+def configurations() -> list[np.ndarray]:
+    qs = [np.radians(v) for v in NAMED_DEG.values()]
+    rng = np.random.default_rng(560)
+    lo, hi = np.radians(np.array(LIMITS_DEG, dtype=float)).T
+    qs += list(rng.uniform(lo, hi, size=(50, 6)))
+    return qs
+
+
+def test_simcell_is_a_robot_backend(sim):
+    assert isinstance(sim, RobotBackend)
+    lo, hi = sim.joint_limits()
+    assert np.allclose(np.degrees(lo), [a for a, _ in LIMITS_DEG])
+    assert np.allclose(np.degrees(hi), [b for _, b in LIMITS_DEG])
+    assert np.all(sim.velocity_limits() > 0)
+
+
+def test_reference_dh_model_matches_the_printed_checks():
+    for name, q in NAMED_DEG.items():
+        p = reference_frames(np.radians(q))[-1][:3, 3]
+        assert np.allclose(p, REFERENCE_P[name], atol=1e-4), name
+
+
+def test_flange_and_dh_frames_equal_the_dh_model(sim):
+    links = {
+        pb.getJointInfo(sim.arm, i, physicsClientId=sim.client)[12].decode(): i
+        for i in range(sim.flange_link + 1)
+    }
+    worst_p, worst_r = 0.0, 0.0
+    for q in configurations():
+        sim.reset_joints(q)
+        ref = reference_frames(q)
+        assert np.allclose(sim.joint_positions(), q, atol=1e-12)
+        poses = [link_pose(sim, links[f"dh{i}"]) for i in range(1, 6)] + [sim.flange_pose()]
+        for mine, theirs in zip(poses, ref, strict=True):
+            worst_p = max(worst_p, float(np.abs(mine[:3, 3] - theirs[:3, 3]).max()))
+            worst_r = max(worst_r, rotation_error_deg(mine[:3, :3], theirs[:3, :3]))
+    assert worst_p < 1e-5  # 0.01 mm
+    assert worst_r < 1e-3  # degrees
+
+
+def test_jacobian_is_the_derivative_of_the_flange_pose(sim):
+    rng = np.random.default_rng(7)
+    for q in [np.radians(NAMED_DEG["qn"])] + list(rng.uniform(-1.0, 1.0, size=(5, 6))):
+        sim.reset_joints(q)
+        j = sim.jacobian()
+        eps = 1e-6
+        for k in range(6):
+            dq = np.zeros(6)
+            dq[k] = eps
+            t1, t0 = reference_frames(q + dq)[-1], reference_frames(q - dq)[-1]
+            v = (t1[:3, 3] - t0[:3, 3]) / (2 * eps)
+            dr = (t1[:3, :3] - t0[:3, :3]) / (2 * eps) @ reference_frames(q)[-1][:3, :3].T
+            w = np.array([dr[2, 1], dr[0, 2], dr[1, 0]])
+            assert np.allclose(j[:3, k], v, atol=1e-6)
+            assert np.allclose(j[3:, k], w, atol=1e-6)
+        assert np.allclose(sim.servo._jacobian_at_target(), j, atol=1e-9)
+
+
+def working_pose(sim: SimCell, tip=(0.70, -0.15, 0.50)) -> np.ndarray:
+    """Joints with the peg pointing straight down and its tip at `tip` (world, m)."""
+    t = np.eye(4)
+    t[:3, :3] = TOOL_DOWN
+    t[:3, 3] = np.asarray(tip) - TOOL_DOWN @ sim.equipped().tip[:3, 3]
+    q = solve_ik(t, np.radians(WORK_POSE_DEG))
+    assert q is not None
+    return q
+
+
+def test_a_pose_held_under_gravity_does_not_drift(sim):
+    for q in (working_pose(sim), np.radians(NAMED_DEG["qs"])):
+        sim.reset_joints(q)
+        sim.step(0.5)
+        start = sim.flange_pose()
+        sim.step(10.0)
+        end = sim.flange_pose()
+        assert np.linalg.norm(end[:3, 3] - start[:3, 3]) < 5e-5  # 0.05 mm
+        assert rotation_error_deg(end[:3, :3], start[:3, :3]) < 0.01
+        # and the servo holds it where it was told to, not just somewhere still
+        assert np.abs(sim.joint_positions() - q).max() < np.radians(0.01)
+
+
+def test_command_joints_tracks_a_trajectory(sim):
+    q0 = working_pose(sim)
+    sim.reset_joints(q0)
+    amplitude, period = np.radians([10, 8, 8, 15, 15, 20]), 2.0
+    w = 2 * np.pi / period
+    worst = 0.0
+    for k in range(200):  # a 10 ms set-point stream with feed-forward velocities
+        t = 0.01 * k
+        sim.command_joints(q0 + amplitude * (1 - np.cos(w * t)), amplitude * w * np.sin(w * t))
+        sim.step(0.01)
+        reference = q0 + amplitude * (1 - np.cos(w * (t + 0.01)))  # where the trajectory is now
+        worst = max(worst, float(np.abs(sim.joint_positions() - reference).max()))
+    assert worst < np.radians(0.1)
+
+
+def test_a_far_goal_is_approached_within_the_speed_limits(sim):
+    q0 = working_pose(sim)
+    sim.reset_joints(q0)
+    goal = q0 + np.radians([30, -20, 20, 40, -30, 60])
+    sim.command_joints(goal)
+    fastest = np.zeros(6)
+    for _ in range(200):
+        sim.step(0.01)
+        fastest = np.maximum(fastest, np.abs(sim.joint_velocities()))
+    assert np.all(fastest <= sim.velocity_limits() * 1.05)
+    assert np.any(fastest >= sim.velocity_limits() * 0.9)  # it did go at the limit
+    assert np.abs(sim.joint_positions() - goal).max() < np.radians(0.01)
+
+
+@pytest.mark.parametrize(
+    "twist",
+    [
+        np.array([0.0, 0.05, 0.0, 0.0, 0.0, 0.0]),
+        np.array([0.03, 0.0, -0.04, 0.0, 0.0, 0.0]),
+        np.array([0.0, 0.0, 0.0, 0.2, 0.0, 0.0]),
+    ],
+)
+def test_cartesian_velocity_moves_the_flange_as_commanded(sim, twist):
+    sim.reset_joints(working_pose(sim))
+    start = sim.flange_pose()
+    sim.command_cartesian_velocity(twist)
+    sim.step(0.5)
+    sim.hold()
+    sim.step(0.05)
+    end = sim.flange_pose()
+    moved = end[:3, 3] - start[:3, 3]
+    # a pure rotation about the flange origin leaves the origin where it was
+    assert np.allclose(moved, twist[:3] * 0.5, atol=2e-4)
+    r = end[:3, :3] @ start[:3, :3].T
+    turned = np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]]) / 2
+    assert np.allclose(turned, np.sin(twist[3:] * 0.5), atol=2e-3)
+
+
+def test_the_cartesian_command_keeps_to_the_joint_speed_limits(sim):
+    sim.reset_joints(working_pose(sim))
+    sim.command_cartesian_velocity(np.array([0.0, 0.0, 0.0, 0.0, 0.0, 20.0]))  # far too fast
+    fastest = np.zeros(6)
+    for _ in range(20):
+        sim.step(0.005)
+        fastest = np.maximum(fastest, np.abs(sim.joint_velocities()))
+    sim.hold()
+    # the set-point keeps to the limits; the arm overshoots them a little while it
+    # catches up with a set-point that started at full speed
+    assert np.all(fastest <= sim.velocity_limits() * 1.1)
+    assert fastest[5] > 0.9 * sim.velocity_limits()[5]
