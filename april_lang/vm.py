@@ -316,22 +316,18 @@ class Translator:
             elif op in TERMINATORS:
                 leaders.add(i + 1)
             elif op == "CASE_JUMP":
-                table, ranges, default = self.prog.constants[a]
-                leaders.update(table.values())
-                leaders.update(t for _, _, t in ranges)
-                leaders.add(default)
+                leaders.update(self.case_targets(a))
         leaders = {x for x in leaders if x < len(code.instrs)}
-        starts = sorted(leaders)
-        self.multi = len(starts) > 1
+        self.starts = sorted(leaders)
+        self.multi = len(self.starts) > 1
         self.entry_depth: dict[int, int] = {0: 0}
+        self.regions = self.loop_regions()
         body_start = len(self.lines)
         if self.multi:
             self.line("pc = 0")
             self.line("while True:")
             self.indent = 2
-        for n, start in enumerate(starts):
-            end = starts[n + 1] if n + 1 < len(starts) else len(code.instrs)
-            self.block(start, end)
+        self.blocks(self.starts, None)
         body = self.lines[body_start:]
         body_pos = self.positions[body_start:]
         self.lines, self.positions = self.lines[:body_start], self.positions[:body_start]
@@ -340,6 +336,101 @@ class Translator:
         self.lines += body
         self.positions += body_pos
         return "\n".join(self.lines) + "\n"
+
+    def case_targets(self, k: int) -> list[int]:
+        table, ranges, default = self.prog.constants[k]
+        return [*table.values(), *(t for _, _, t in ranges), default]
+
+    def loop_regions(self) -> list[tuple[int, int]]:
+        """The loops of the code as (first, last) instruction ranges, outer before inner.
+
+        A loop is the stretch from the target of a backward jump to the jump. Each becomes a
+        nested ``while`` over its own blocks, so that a hot inner loop dispatches only among
+        its own blocks. The compiler's code is structured, so loops nest; if they did not (or
+        nest too deep for the host), the code stays one flat dispatch loop."""
+        ends: dict[int, int] = {}
+        for i, (op, a, _) in enumerate(self.code.instrs):
+            if op in JUMPS and a <= i:
+                ends[a] = max(ends.get(a, i), i)
+        regions = sorted(ends.items(), key=lambda r: (r[0], -r[1]))
+        stack: list[tuple[int, int]] = []
+        for r in regions:
+            while stack and stack[-1][1] < r[0]:
+                stack.pop()
+            if stack and r[1] > stack[-1][1]:
+                return []  # overlapping loops: not structured
+            stack.append(r)
+            if len(stack) > 8:
+                return []  # the host allows only 20 nested blocks
+        return regions
+
+    def blocks(self, starts: list[int], region: tuple[int, int] | None) -> None:
+        """Emit the blocks of one region (None: the whole function), nested loops inside."""
+        n = 0
+        while n < len(starts):
+            b = starts[n]
+            child = next((r for r in self.regions if r[0] == b and r != region and self.inside(r, region)), None)
+            if child is None:
+                end = self.starts[self.starts.index(b) + 1] if b != self.starts[-1] else len(self.code.instrs)
+                self.block(b, end, region)
+                n += 1
+                continue
+            inner = [x for x in starts if child[0] <= x <= child[1]]
+            self.pos = self.code.positions[b]
+            self.line(f"if {child[0]} <= pc <= {child[1]}:")
+            self.indent += 1
+            self.line("while True:")
+            self.indent += 1
+            self.blocks(inner, child)
+            self.line("break")
+            self.indent -= 1
+            self.line(f"if pc < {child[0]}: continue")
+            self.indent -= 1
+            n += len(inner)
+
+    @staticmethod
+    def inside(r: tuple[int, int], region: tuple[int, int] | None) -> bool:
+        return region is None or (region[0] <= r[0] and r[1] <= region[1])
+
+    def block(self, start: int, end: int, region: tuple[int, int] | None) -> None:
+        depth = self.entry_depth.get(start, 0)
+        self.stack = [f"s{i}" for i in range(depth)]
+        self.current = start
+        self.region = region
+        base = self.indent
+        if self.multi:
+            self.pos = self.code.positions[start]
+            self.line(f"if pc == {start}:")
+            self.indent += 1
+        ended = False
+        for i in range(start, end):
+            op, a, b = self.code.instrs[i]
+            self.pos = self.code.positions[i]
+            self.instr(i, op, a, b)
+            if op in TERMINATORS or (op in JUMPS and op != "JUMP"):
+                ended = True
+        if not ended:
+            if end >= len(self.code.instrs):
+                self.line("return")
+            else:
+                self.goto(end)
+        self.indent = base
+
+    def action(self, target: int) -> str:
+        """What reaching target from the current block takes: 'fall' (a later block of the same
+        loop: the following tests find it), 'continue' (an earlier one) or 'break' (leave the loop)."""
+        r = self.region
+        if r is not None and not r[0] <= target <= r[1]:
+            return "break"
+        return "fall" if target > self.current else "continue"
+
+    def goto(self, target: int) -> None:
+        self.spill()
+        self.entry_depth[target] = len(self.stack)
+        self.line(f"pc = {target}")
+        act = self.action(target)
+        if act != "fall":
+            self.line(act)
 
     def prologue(self) -> None:
         code = self.code
@@ -386,39 +477,10 @@ class Translator:
     def fname(self, index: int) -> str:
         return f"P{index}"
 
-    def block(self, start: int, end: int) -> None:
-        depth = self.entry_depth.get(start, 0)
-        self.stack = [f"s{i}" for i in range(depth)]
-        if self.multi:
-            self.indent = 2
-            self.pos = self.code.positions[start]
-            self.line(f"if pc == {start}:")
-            self.indent = 3
-        ended = False
-        for i in range(start, end):
-            op, a, b = self.code.instrs[i]
-            self.pos = self.code.positions[i]
-            self.instr(i, op, a, b)
-            if op in TERMINATORS:
-                ended = True
-        if not ended:
-            if end >= len(self.code.instrs):
-                self.line("return")
-            else:
-                self.goto(end, fallthrough=True)
-        elif self.multi and not self.lines[-1].strip():
-            self.line("pass")
-
-    def goto(self, target: int, fallthrough: bool = False) -> None:
-        self.spill()
-        self.entry_depth[target] = len(self.stack)
-        self.line(f"pc = {target}")
-        if not fallthrough:
-            self.line("continue")
-
     # -------- instructions
 
     def instr(self, i: int, op: str, a: Any, b: Any) -> None:
+        self.at = i
         handler = getattr(self, "op_" + op)
         handler(a, b)
 
@@ -763,36 +825,50 @@ class Translator:
     def op_JUMP(self, a: int, b: Any) -> None:
         self.goto(a)
 
-    def cond_jump(self, a: int, negate: bool) -> None:
+    def cond_jump(self, i: int, a: int, negate: bool) -> None:
+        """A conditional jump ends its block: to a when the condition holds, else to i + 1."""
         c = self.pop()
         if self.stack:
             c = c if is_atom(c) else self.temp(c)
             self.spill()
-        depth = len(self.stack)
-        self.entry_depth[a] = depth
-        self.line(f"if {'not ' if negate else ''}{c}:")
+        n = i + 1
+        self.entry_depth[a] = self.entry_depth[n] = len(self.stack)
+        cond = f"not {c}" if negate else c
+        act_a, act_n = self.action(a), self.action(n)
+        if act_a == "fall" and act_n == "fall":
+            self.line(f"pc = {a} if {cond} else {n}")
+            return
+        if act_a == "fall":
+            # invert, so that the branch that leaves is the one in the if
+            cond, a, n, act_a, act_n = (c if negate else f"not {c}"), n, a, act_n, act_a
+        self.line(f"if {cond}:")
         self.indent += 1
         self.line(f"pc = {a}")
-        self.line("continue")
+        self.line(act_a)
         self.indent -= 1
+        self.line(f"pc = {n}")
+        if act_n != "fall":
+            self.line(act_n)
 
     def op_JUMP_IF_FALSE(self, a: int, b: Any) -> None:
-        self.cond_jump(a, True)
+        self.cond_jump(self.at, a, True)
 
     def op_JUMP_IF_TRUE(self, a: int, b: Any) -> None:
-        self.cond_jump(a, False)
+        self.cond_jump(self.at, a, False)
 
     def op_CASE_JUMP(self, a: int, b: Any) -> None:
         v = self.pop_atom()
         self.spill()
         table, ranges, default = self.prog.constants[a]
-        for t in list(table.values()) + [t for _, _, t in ranges] + [default]:
+        targets = self.case_targets(a)
+        for t in targets:
             self.entry_depth[t] = len(self.stack)
         self.line(f"pc = K[{a}][0].get({v})")
         fallback = f"case_range(K[{a}][1], {v}, {default})" if ranges else str(default)
         self.line(f"if pc is None: pc = {fallback}")
         self.line(f"case_value = {v}")
-        self.line("continue")
+        if any(self.action(t) != "fall" for t in targets):
+            self.line("continue")
 
     def op_CASE_FAIL(self, a: Any, b: Any) -> None:
         self.line("f_case(case_value)")
@@ -1027,7 +1103,9 @@ def run_guarded(fn: Callable[[], Any], body_name: str, max_depth: int = MAX_DEPT
             error[0] = classify(e, body_name)
         finally:
             sys.setrecursionlimit(old)
+            done.set()
 
+    done = threading.Event()
     old_size = threading.stack_size()
     try:
         threading.stack_size(512 * 1024 * 1024)
@@ -1038,9 +1116,11 @@ def run_guarded(fn: Callable[[], Any], body_name: str, max_depth: int = MAX_DEPT
         th.start()
     finally:
         threading.stack_size(old_size)
-    while th.is_alive():
+    # Wait on an Event, not on join(): a join interrupted by Ctrl-C can report a running thread
+    # as finished (CPython 3.11).
+    while not done.is_set():
         try:
-            th.join(0.1)
+            done.wait(0.1)
         except KeyboardInterrupt:
             # Ctrl-C reaches the main thread: raise it inside the program's thread, where it
             # unwinds the APRIL calls (and any motion) and becomes an "interrupted" runtime error.

@@ -95,11 +95,17 @@ class Obstacles:
 
 
 def sphere_depths(
-    centers: np.ndarray, radii: np.ndarray, obstacles: Obstacles
+    centers: np.ndarray,
+    radii: np.ndarray,
+    obstacles: Obstacles,
+    previous: dict[int, np.ndarray] | None = None,
 ) -> list[tuple[int, float, np.ndarray, np.ndarray]]:
     """The spheres that sink into the union of the boxes, as (sphere index, depth, outward
     unit normal (world), nearest point of the surface (world)). The test runs on all
-    spheres and boxes at once; the few spheres that touch are then handled one by one."""
+    spheres and boxes at once; the few spheres that touch are then handled one by one.
+    `previous` holds the normals of the spheres that touched on the last tick: a sphere
+    whose centre has sunk inside a box keeps pushing out through the face it came in by
+    (the nearest face of a thin box would, past half its thickness, be the far one)."""
     local = (centers @ obstacles.to_local - obstacles.offset).reshape(len(centers), -1, 3)  # (S, B, 3)
     q = np.abs(local) - obstacles.half
     q_out = np.maximum(q, 0.0)
@@ -109,27 +115,46 @@ def sphere_depths(
     if not hits:
         return []
     best = sdf.argmin(axis=1)
-    return [_touch(i, int(best[i]), float(depth[i]), local, obstacles, centers) for i in hits]
+    previous = previous or {}
+    return [
+        _touch(i, int(best[i]), float(radii[i]), local, obstacles, centers, previous.get(i)) for i in hits
+    ]
 
 
-def _touch(i: int, b: int, depth: float, local: np.ndarray, obstacles: Obstacles, centers: np.ndarray):
-    """One touching sphere: the outward normal of box b toward its centre, from the
-    nearest surface point if the centre is outside, else out of the nearest face.
+def _touch(
+    i: int,
+    b: int,
+    radius: float,
+    local: np.ndarray,
+    obstacles: Obstacles,
+    centers: np.ndarray,
+    previous: np.ndarray | None,
+):
+    """One touching sphere against box b: the outward normal toward its centre from the
+    nearest surface point if the centre is outside; else out of the face whose normal is
+    nearest the previous normal, or with no previous contact the nearest face.
     (Plain floats: on three numbers they are faster than numpy.)"""
     l, half = local[i, b].tolist(), obstacles.half[b].tolist()
     q = [abs(x) - h for x, h in zip(l, half, strict=True)]
     q_out = [max(x, 0.0) for x in q]
     outside = math.sqrt(q_out[0] ** 2 + q_out[1] ** 2 + q_out[2] ** 2)
+    rotation = obstacles.rotations[b]
     if outside > 1e-12:
         n_local = [math.copysign(x / outside, y) for x, y in zip(q_out, l, strict=True)]
         sdf = outside
     else:
-        k = max(range(3), key=q.__getitem__)
+        if previous is None:
+            k = max(range(3), key=q.__getitem__)
+            sign = 1.0 if l[k] >= 0.0 else -1.0
+        else:
+            p = (rotation.T @ previous).tolist()
+            k = max(range(3), key=lambda axis: abs(p[axis]))
+            sign = 1.0 if p[k] >= 0.0 else -1.0
         n_local = [0.0, 0.0, 0.0]
-        n_local[k] = 1.0 if l[k] >= 0.0 else -1.0
-        sdf = q[k]
-    normal = obstacles.rotations[b] @ n_local
-    return i, depth, normal, centers[i] - sdf * normal
+        n_local[k] = sign
+        sdf = sign * l[k] - half[k]  # minus the distance in to that face
+    normal = rotation @ n_local
+    return i, radius - sdf, normal, centers[i] - sdf * normal
 
 
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -144,12 +169,14 @@ class ContactElement:
         self.obstacles = obstacles
         self._near: Obstacles | None = None
         self._countdown = 0
+        self._normals: dict[int, np.ndarray] = {}  # of the spheres that touched last tick
         self.set_spheres(spheres)
 
     def set_spheres(self, spheres: Spheres) -> None:
         self.spheres = spheres
         self.reach = float(np.max(np.linalg.norm(spheres.centers, axis=1) + spheres.radii))
         self._countdown = 0
+        self._normals = {}
 
     def may_touch(self, position) -> bool:
         """Could the tool, its link frame at `position`, touch anything now? The broad
@@ -176,9 +203,11 @@ class ContactElement:
         position, rotation: the tool link frame in the world; com, velocity, omega: a point
         of the link and its velocity, and the link's angular velocity (world)."""
         if self._near is None:
+            self._normals = {}
             return None
         centers = position + self.spheres.centers @ rotation.T
-        touches = sphere_depths(centers, self.spheres.radii, self._near)
+        touches = sphere_depths(centers, self.spheres.radii, self._near, self._normals)
+        self._normals = {i: normal for i, _, normal, _ in touches}
         if not touches:
             return None
         force, torque = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]

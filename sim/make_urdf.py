@@ -3,12 +3,12 @@
     python -m sim.make_urdf          # rewrites sim/data/puma560.urdf
 
 The standard-DH step T(i-1→i) = Rz(θi)·Tz(di)·Tx(ai)·Rx(αi) rotates first and offsets
-after, while a URDF joint offsets first and rotates last. So every joint i becomes two
-links: ``link{i}`` (moving; its frame is DH frame i-1 turned by θi about z(i-1)) and,
-fixed to it by Tz(di)·Tx(ai)·Rx(αi), ``dh{i}``, whose frame is exactly DH frame i (the
-sixth is named ``flange``). The joint turns about the DH z axis with the DH zero and
-sign. Each link's inertia, given in its DH frame, is carried by the moving link through
-the same fixed transform. Shapes are primitives only (cylinders, boxes, spheres).
+after, while a URDF joint offsets first and rotates last. Every DH frame i is the frame
+of a link named ``dh{i}`` (the sixth is ``flange``): for the joints with a = 0 (1, 4, 5,
+6) it is the moving link itself, the joint axis z(i-1) written in its frame; for joints 2
+and 3 a moving ``link{i}`` (DH frame i-1 turned by θi) carries the link's inertia and
+``dh{i}`` is fixed to it by Tz(di)·Tx(ai)·Rx(αi). The joints turn about the DH z axes with
+the DH zeros and signs. Shapes are primitives only (cylinders, boxes, spheres).
 Below the flange: ``ft_sensor`` (adapter and Malta cross), ``gripper`` (frame = the
 force sensor frame; body and two fingers) and ``tool`` (frame = ToolRef, carrying the
 held tool's mass).
@@ -81,11 +81,13 @@ def _fixed(name, parent, child, xyz=(0.0, 0.0, 0.0), rpy=(0.0, 0.0, 0.0)) -> str
     )
 
 
-def _revolute(i: int, parent: str) -> str:
+def _revolute(
+    i: int, parent: str, child: str, xyz=(0.0, 0.0, 0.0), rpy=(0.0, 0.0, 0.0), axis=(0.0, 0.0, 1.0)
+) -> str:
     j = P.DH[i - 1]
     return (
-        f'<joint name="joint{i}" type="revolute"><parent link="{parent}"/><child link="link{i}"/>'
-        f'{_origin()}<axis xyz="0 0 1"/>'
+        f'<joint name="joint{i}" type="revolute"><parent link="{parent}"/><child link="{child}"/>'
+        f'{_origin(xyz, rpy)}<axis xyz="{_v(axis)}"/>'
         f'<limit lower="{j.lower:.12g}" upper="{j.upper:.12g}" effort="{P.TORQUE_LIMIT[i - 1]:.12g}" '
         f'velocity="{P.VELOCITY_LIMIT[i - 1]:.12g}"/></joint>'
     )
@@ -96,11 +98,31 @@ def _rx(angle: float) -> np.ndarray:
     return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
-def _moving_link(i: int) -> str:
-    """link{i}: DH frame i-1 turned by θi; carries link i's inertia through Tz(d)·Tx(a)·Rx(α)."""
-    j, inertia = P.DH[i - 1], P.LINKS[i - 1]
+def _frame_name(i: int) -> str:
+    return "flange" if i == 6 else f"dh{i}"
+
+
+def _joint_links(i: int, parent: str) -> list[str]:
+    """Joint i and its link(s), ending in a link whose frame is DH frame i.
+
+    With a = 0, Rz(θ)·Tz(d)·Rx(α) = Tz(d)·Rx(α)·Rot(Rx(α)ᵀ·z, θ): one moving link whose
+    frame is DH frame i, its joint axis z(i-1) written in that frame. With a ≠ 0 (joints
+    2 and 3) Tx(a) does not commute with Rz(θ): the moving ``link{i}`` is DH frame i-1
+    turned by θ, and ``dh{i}`` is fixed to it by Tz(d)·Tx(a)·Rx(α)."""
+    j, inertia, name = P.DH[i - 1], P.LINKS[i - 1], _frame_name(i)
+    if j.a == 0.0:
+        axis = np.round([0.0, np.sin(j.alpha), np.cos(j.alpha)], 12)
+        joint = _revolute(i, parent, name, (0.0, 0.0, j.d), (j.alpha, 0.0, 0.0), axis)
+        return [joint, _link(name, _inertial(inertia.mass, inertia.com, diag=inertia.inertia) + _body(i))]
     com = np.array([j.a, 0.0, j.d]) + _rx(j.alpha) @ np.array(inertia.com)
-    return _link(f"link{i}", _inertial(inertia.mass, com, (j.alpha, 0.0, 0.0), inertia.inertia))
+    moving = _link(f"link{i}", _inertial(inertia.mass, com, (j.alpha, 0.0, 0.0), inertia.inertia))
+    fixed = _fixed(f"dh{i}_fixed", f"link{i}", name, (j.a, 0.0, j.d), (j.alpha, 0.0, 0.0))
+    return [
+        _revolute(i, parent, f"link{i}"),
+        moving,
+        fixed,
+        _link(name, _inertial(1e-4, (0.0, 0.0, 0.0)) + _body(i)),
+    ]
 
 
 # Visual and collision shapes of each body, in its own DH frame i (index 0: the pedestal).
@@ -123,11 +145,6 @@ _BODIES: dict[int, list[tuple]] = {
 
 def _body(i: int) -> str:
     return "".join(_geometry(kind, size, xyz, rpy, rgba) for kind, size, xyz, rpy, rgba in _BODIES[i])
-
-
-def _frame_link(i: int) -> str:
-    name = "flange" if i == 6 else f"dh{i}"
-    return _link(name, _inertial(1e-4, (0.0, 0.0, 0.0)) + _body(i))
 
 
 def _sensor_link() -> str:
@@ -181,13 +198,8 @@ def urdf_text() -> str:
     parts.append(_link("base_link", _inertial(50.0, (0.0, 0.0, 0.26), diag=(1.0, 1.0, 1.0)) + _body(0)))
     parent = "base_link"
     for i in range(1, 7):
-        j = P.DH[i - 1]
-        frame = "flange" if i == 6 else f"dh{i}"
-        parts.append(_revolute(i, parent))
-        parts.append(_moving_link(i))
-        parts.append(_fixed(f"dh{i}_fixed", f"link{i}", frame, (j.a, 0.0, j.d), (j.alpha, 0.0, 0.0)))
-        parts.append(_frame_link(i))
-        parent = frame
+        parts += _joint_links(i, parent)
+        parent = _frame_name(i)
     parts.append(_fixed("sensor_mount", "flange", "ft_sensor"))
     parts.append(_sensor_link())
     parts.append(_fixed("sensor_joint", "ft_sensor", "gripper", (0.0, 0.0, P.SENSOR_Z)))

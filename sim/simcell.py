@@ -45,7 +45,6 @@ _SENSOR_IN_TOOL = np.array([0.0, 0.0, P.SENSOR_Z - P.FINGER_TIP])
 _IR_STACK = np.array([P.IR_FRAMES[name] for name in IR_NAMES])  # (6, 4, 4), relative to the flange
 _GUI_REFRESH_TICKS = 20  # in GUI mode, the tool's picture follows the gripper this often
 ACCEL_WINDOW = 8  # ticks over which the load's acceleration is estimated
-ULTRASOUND_CYCLE = 0.020  # s between the ultrasonic ranger's firings (its echo from 1.8 m takes 10.5 ms)
 
 
 def _tool_infos() -> dict[str, ToolInfo]:
@@ -96,11 +95,13 @@ class SimCell:
             flags=pb.URDF_USE_INERTIA_FROM_FILE,
             physicsClientId=self.client,
         )
-        links = {
-            pb.getJointInfo(self.arm, i, physicsClientId=self.client)[12].decode(): i
+        infos = [
+            pb.getJointInfo(self.arm, i, physicsClientId=self.client)
             for i in range(pb.getNumJoints(self.arm, physicsClientId=self.client))
-        }
-        self.joints = [links[f"link{i}"] for i in range(1, 7)]
+        ]
+        links = {info[12].decode(): info[0] for info in infos}
+        by_joint = {info[1].decode(): info[0] for info in infos}
+        self.joints = [by_joint[f"joint{i}"] for i in range(1, 7)]
         self.flange_link, self.tool_link, self.sensor_joint = links["flange"], links["tool"], links["gripper"]
         for link in range(-1, len(links)):
             pb.setCollisionFilterGroupMask(self.arm, link, 0, 0, physicsClientId=self.client)
@@ -124,8 +125,6 @@ class SimCell:
         self._tool_visual = -1
         self._ticks = 0
         self._flange, self._flange_tick = np.eye(4), -1
-        self._us_fired: float | None = None  # when the ultrasonic ranger last fired, s
-        self._us_range: float | None = None
         self.equip("peg")
 
     # ---------------------------------------------------------- time
@@ -226,7 +225,6 @@ class SimCell:
         self._state = self._tool_state()
         self._velocities[:] = 0.0
         self._last_contact = None
-        self._us_fired = None
         self._flange_tick = -1
 
     # ---------------------------------------------------------- tools
@@ -300,14 +298,7 @@ class SimCell:
         return float(self._ir.max_range)
 
     def read_ultrasound(self) -> float | None:
-        """The last range of the ranger, which fires (casts its rays) when read at least
-        ULTRASOUND_CYCLE after its last firing: an echo from 1.8 m takes 10.5 ms to come
-        back, so a Polaroid ranger cannot measure every 4 ms, and between firings it reports
-        the range it has."""
-        if self._us_fired is None or self.time() - self._us_fired >= ULTRASOUND_CYCLE - 1e-9:
-            self._us_range = self._us.sample(self.client, self.flange_pose() @ P.ULTRASOUND_FRAME)
-            self._us_fired = self.time()
-        return self._us_range
+        return self._us.sample(self.client, self.flange_pose() @ P.ULTRASOUND_FRAME)
 
     # ---------------------------------------------------------- world model
     def objects(self) -> dict[str, np.ndarray]:

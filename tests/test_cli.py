@@ -114,3 +114,25 @@ def test_subprocess_end_to_end(tmp_path):
     r = subprocess.run([sys.executable, "-m", "april_lang", "run", good, "--period", "99"], capture_output=True,
                        text=True)
     assert r.returncode == 2 and "Traceback" not in r.stderr
+
+
+def test_ctrl_c_stops_a_running_program_with_a_runtime_error(tmp_path):
+    import signal
+    import time
+
+    src = "MODULE F;\nFROM InOut IMPORT WriteString, WriteLn;\nVAR i: INTEGER;\nBEGIN\n" \
+          "  WriteString(\"start\"); WriteLn;\n  LOOP i := (i + 1) MOD 7 END\nEND F.\n"
+    path = write(tmp_path, src)
+    proc = subprocess.Popen([sys.executable, "-m", "april_lang", "run", path], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    assert proc.stdout is not None
+    assert proc.stdout.readline() == "start\n"  # the program is running its loop now
+    time.sleep(0.2)
+    proc.send_signal(signal.SIGINT)
+    try:
+        _, err = proc.communicate(timeout=20)
+    finally:
+        proc.kill()
+    assert proc.returncode == 3
+    assert f"{path}:6:3: runtime error: interrupted" in err

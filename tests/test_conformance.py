@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.conformance.runner import read_optional, run_april
+from tests.conformance.runner import check_april, read_optional, run_april
 
 HERE = Path(__file__).resolve().parent / "conformance"
 PROGRAMS = sorted(HERE.glob("*.mod"))
@@ -27,3 +27,10 @@ def test_program_output_matches_gm2(path: Path):
     assert outcome.stderr == "", f"unexpected diagnostics:\n{outcome.stderr}"
     assert outcome.stdout == expected
     assert outcome.status == 0
+
+
+@pytest.mark.parametrize("path", PROGRAMS, ids=lambda p: p.stem)
+def test_check_accepts_program(path: Path):
+    """`april check` passes every conformance program without a word."""
+    outcome = check_april(path)
+    assert (outcome.status, outcome.stderr) == (0, ""), outcome.stderr

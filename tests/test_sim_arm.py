@@ -232,3 +232,9 @@ def test_the_cartesian_command_keeps_to_the_joint_speed_limits(sim):
     # catches up with a set-point that started at full speed
     assert np.all(fastest <= sim.velocity_limits() * 1.1)
     assert fastest[5] > 0.9 * sim.velocity_limits()[5]
+
+
+def test_the_committed_urdf_is_the_generators_output():
+    from sim.make_urdf import URDF_PATH, urdf_text
+
+    assert URDF_PATH.read_text() == urdf_text()  # regenerate with: python -m sim.make_urdf

@@ -65,6 +65,15 @@ def test_sphere_depths_against_one_box():
     assert d == pytest.approx(0.005 - 0.003 * np.sqrt(2)) and np.allclose(n, [np.sqrt(0.5), np.sqrt(0.5), 0])
 
 
+def test_a_sphere_deep_in_a_thin_box_pushes_out_the_way_it_came_in():
+    slab = Obstacles([Box("slab", np.eye(4), np.array([0.1, 0.1, 0.01]))])  # 20 mm thick
+    center, radius = np.array([[0.0, 0.0, -0.004]]), np.array([0.005])  # 14 mm under the top
+    ((_, depth, n, _),) = sphere_depths(center, radius, slab)
+    assert np.allclose(n, [0, 0, -1]) and depth == pytest.approx(0.011)  # the nearest face: the bottom
+    ((_, depth, n, p),) = sphere_depths(center, radius, slab, {0: np.array([0.0, 0.0, 1.0])})
+    assert np.allclose(n, [0, 0, 1]) and depth == pytest.approx(0.019) and np.allclose(p, [0, 0, 0.01])
+
+
 def test_a_sphere_over_an_edge_between_two_boxes_feels_one_surface():
     left = Box(
         "l", np.array([[1, 0, 0, -0.05], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1.0]]), np.full(3, 0.05)
@@ -226,3 +235,21 @@ def test_the_load_s_inertia_shows_when_the_arm_accelerates(sim):
         impulse += (r @ extra)[2] * 0.001
     sim.hold()
     assert impulse == pytest.approx(sim.equipped().mass * v, rel=0.1)
+
+
+def test_pressing_too_hard_saturates_the_reading_at_the_rated_force(sim):
+    x, y = BARE_TABLE
+    settle_at(sim, (x, y, TABLE_TOP + 0.002), 0.1)
+    sim.command_cartesian_velocity(np.array([0.0, 0.0, -0.02, 0.0, 0.0, 0.0]))
+    pushes = []
+    for _ in range(130):  # down 26 mm: 24 mm into the 30 mm table top, deeper than half of it
+        sim.step(0.01)
+        pushes.append(sim.contact().force[2] if sim.contact() is not None else 0.0)
+    sim.hold()
+    sim.step(0.1)
+    true = sim.true_wrench()
+    reading = sim.read_force()
+    sim.reset_joints(QR)
+    assert np.all(np.diff(pushes) >= -1e-6)  # it only ever pushed harder: the table never let go
+    assert true[2] > 58.8
+    assert reading[2] == pytest.approx(58.8)  # 6 kg, the rated maximum

@@ -138,6 +138,12 @@ class CompMove:
         self.gone_for = 0.0
         self.elapsed = 0.0
         self.twist = np.zeros(6)  # the flange twist commanded now (world axes, SI)
+        self.accel = np.zeros(6)  # its change per second over the last tick
+        tool = robot.force_reader.tool
+        sensor = robot.sensor_in_flange_mm
+        self.load_mass, self.load_com = tool.mass, tool.com
+        self.com_in_flange = sensor[:3, 3] * frames.MM + sensor[:3, :3] @ tool.com  # m
+        self.sensor_rot_t = sensor[:3, :3].T
 
     def check_reach(self) -> tuple[Status, str] | None:
         """OutOfReach / JointLimit for the target, before moving."""
@@ -158,7 +164,8 @@ class CompMove:
             if sample.stop is not None:
                 return sample.stop
             pose = sample.flange @ self.ref  # compliance frame in the world, mm
-            fc = sample.frame_wrench  # cMs·Fs: the trace frame is the compliance frame
+            # cMs·Fs (the trace frame is the compliance frame), less the load's inertia
+            fc = sample.frame_wrench - robot.motion.cms @ self.inertial_wrench(sample.flange)
             error = self.target_error(pose)
             safety = self.safety(sample, fc)
             if safety is not None:
@@ -174,9 +181,21 @@ class CompMove:
 
     def ramp_twist(self, goal: np.ndarray) -> None:
         """One tick of the commanded twist's first-order filter toward goal."""
-        alpha = min(1.0, self.robot.backend.tick / TWIST_SMOOTHING)
-        self.twist = self.twist + alpha * (goal - self.twist)
+        tick = self.robot.backend.tick
+        step = min(1.0, tick / TWIST_SMOOTHING) * (goal - self.twist)
+        self.twist = self.twist + step
+        self.accel = step / tick  # the flange's commanded acceleration during this tick
         self.robot.backend.command_cartesian_velocity(self.twist)
+
+    def inertial_wrench(self, flange_mm: np.ndarray) -> np.ndarray:
+        """What the load's own acceleration adds to the reading (sensor frame), from the
+        acceleration this controller commanded in the last tick: the load as a point mass
+        at its centre of mass, f = m·a_com, m = com × f (the sensor reads m·(a − g)).
+        a_com = a + α × r; the centripetal ω × (ω × r) is left out (< 0.04 N at 30°/s)."""
+        rot_f = flange_mm[:3, :3]
+        a_com = self.accel[:3] + frames.cross(self.accel[3:], rot_f @ self.com_in_flange)
+        f = self.load_mass * (self.sensor_rot_t @ (rot_f.T @ a_com))
+        return np.concatenate([f, frames.cross(self.load_com, f)])
 
     def target_error(self, pose: np.ndarray) -> np.ndarray:
         """The target relative to the compliance frame: (x, y, z mm, rotation vector deg)."""

@@ -132,7 +132,9 @@ TWIST_TO_SI = np.array([MM, MM, MM, DEG, DEG, DEG])
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """a × b for 3-vectors (np.cross is general and costs tens of µs per call; this runs
     every control period)."""
-    return skew(a) @ b
+    a0, a1, a2 = a.tolist()
+    b0, b1, b2 = b.tolist()
+    return np.array([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0])
 
 
 def skew(p: np.ndarray) -> np.ndarray:

@@ -20,7 +20,8 @@ def load_wrench(tool: ToolInfo, sensor_rot_world: np.ndarray) -> np.ndarray:
     The reading is the force the tool applies to its environment; hanging still, the
     sensor holds the tool up, i.e. (under that sign convention) the tool 'applies'
     −m·g through the sensor: a force of m·9.81 N upward in the world."""
-    f = -tool.mass * (sensor_rot_world.T @ GRAVITY)
+    # −m·Rᵀ·g with g = (0, 0, −9.81): m·9.81 times the world's +Z in sensor axes (R's third row)
+    f = (tool.mass * -GRAVITY[2]) * sensor_rot_world[2]
     return np.concatenate([f, frames.cross(tool.com, f)])
 
 

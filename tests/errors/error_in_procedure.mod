@@ -1,5 +1,5 @@
 MODULE error_in_procedure;
-(* expect: runtime "index|bounds" *)
+(* expect: runtime "index|bounds" chain=Get,SumTo *)
 FROM InOut IMPORT WriteString, WriteLn, WriteInt;
 VAR table: ARRAY [1..10] OF INTEGER; i: INTEGER;
 PROCEDURE Get(k: INTEGER): INTEGER;

@@ -1,5 +1,5 @@
 MODULE index_open_array;
-(* expect: runtime "index|bounds" *)
+(* expect: runtime "index|bounds" chain=Sum *)
 FROM InOut IMPORT WriteString, WriteLn, WriteInt;
 VAR data: ARRAY [0..3] OF INTEGER;
 PROCEDURE Sum(v: ARRAY OF INTEGER; n: CARDINAL): INTEGER;

@@ -18,6 +18,10 @@ the error come from running the program with gm2 (/work/shared/tools/gm2-ref, wh
   gm2=warning   gm2 only warns (and then compiles the program anyway): take the warning's line;
   gm2=misplaced gm2's only line is not where the error is (the declaration of a variable used
                 wrongly, the end of the file for an unclosed comment): line= is given by hand;
+  chain=A,B     a runtime error inside procedures: APRIL's call chain (after the caret) must
+                name these procedures, innermost first;
+  xfail="why"   a known divergence of APRIL from gm2, decided by the lead: the test is expected to
+                fail (strictly: it reports when APRIL starts to pass it);
   gm2=crash     gm2 reports no position (deep recursion crashes it): line= and stdout= are given
                 by hand, and the expectation says so in gm2_note.
 gm2's raw messages are recorded for reference. Never edit an .expect.json by hand: change the
@@ -100,6 +104,10 @@ def regenerate(name: str) -> dict:
         expect["stdout"] = "" if kind == "compile" else run.stdout.decode(errors="replace")
         if mode == "warning":
             expect["gm2_note"] = "gm2 only warns about this and compiles the program anyway"
+    if "xfail" in options:
+        expect["xfail"] = options["xfail"]
+    if "chain" in options:
+        expect["chain"] = options["chain"].split(",")
     (HERE / f"{name}.expect.json").write_text(json.dumps(expect, indent=2, ensure_ascii=False) + "\n")
     return expect
 
