@@ -101,7 +101,7 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO, stdin: TextIO) -
     ctx = make_context(output, stdin, options)
     status = EXIT_OK
     try:
-        Machine(prog, ctx).run()
+        Machine(prog, ctx).run(output.flush)
     except InternalError as e:
         output.flush()
         err.write(format_runtime_error(args.file, source, e.error))

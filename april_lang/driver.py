@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import io
 import sys
+import threading
 from dataclasses import dataclass, field
 from typing import Any, TextIO
 
@@ -62,24 +63,27 @@ def check_source(
 
 
 class Output:
-    """Buffered program output: flushed when large, before input is read, before errors and at the end."""
+    """Buffered program output: flushed when large, before input is read, before errors, at the
+    end, and every 0.1 s while a program runs (the VM's waiting thread calls flush)."""
 
     def __init__(self, stream: TextIO):
         self.stream = stream
         self.parts: list[str] = []
-        self.size = 0
+        self.lock = threading.Lock()
 
     def write(self, text: str) -> None:
-        self.parts.append(text)
-        self.size += 1
-        if self.size >= 4096:
-            self.flush()
+        with self.lock:
+            self.parts.append(text)
+            if len(self.parts) < 4096:
+                return
+        self.flush()
 
     def flush(self) -> None:
-        if self.parts:
-            self.stream.write("".join(self.parts))
+        with self.lock:
+            text = "".join(self.parts)
             self.parts.clear()
-            self.size = 0
+        if text:
+            self.stream.write(text)
         self.stream.flush()
 
 
@@ -106,8 +110,8 @@ def robot_factory(ctx: NativeContext, options: RunOptions) -> Any:
     return lambda: make_robot(ctx, options)
 
 
-def run_program(prog: Program, ctx: NativeContext) -> None:
-    Machine(prog, ctx).run()
+def run_program(prog: Program, ctx: NativeContext, tick: Any = None) -> None:
+    Machine(prog, ctx).run(tick)
 
 
 @dataclass
@@ -139,7 +143,7 @@ def run_source(
     status = EXIT_OK
     error = None
     try:
-        run_program(prog, ctx)
+        run_program(prog, ctx, out.flush)
     except InternalError as e:
         error = e.error
         status = e.error.exit_status
@@ -217,7 +221,7 @@ class ReplSession:
         from april_lang.vm import run_guarded
 
         try:
-            run_guarded(self.machine.namespace[f"P{index}"], name)
+            run_guarded(self.machine.namespace[f"P{index}"], name, tick=self.out.flush)
         except InternalError as e:
             self.out.flush()
             self.err.write(format_runtime_error("<repl>", text, e.error))

@@ -1045,9 +1045,10 @@ class Machine:
     def entry(self) -> Callable[[], None]:
         return self.namespace["P0"]
 
-    def run(self) -> None:
-        """Run the module body. Raises AprilRuntimeError (runtime errors) or Halt is absorbed."""
-        run_guarded(self.entry(), self.prog.name)
+    def run(self, tick: Callable[[], None] | None = None) -> None:
+        """Run the module body; a runtime error raises AprilRuntimeError (HALT just ends the run).
+        tick is called about every 0.1 s from the waiting thread while the program runs."""
+        run_guarded(self.entry(), self.prog.name, tick=tick)
 
 
 def call_chain(tb: TracebackType | None, body_name: str) -> list[tuple[str, Pos]]:
@@ -1078,7 +1079,9 @@ def runtime_error(exc: BaseException, message: str, status: int, body_name: str)
     return AprilRuntimeError(pos, message, sites, status)
 
 
-def run_guarded(fn: Callable[[], Any], body_name: str, max_depth: int = MAX_DEPTH) -> Any:
+def run_guarded(
+    fn: Callable[[], Any], body_name: str, max_depth: int = MAX_DEPTH, tick: Callable[[], None] | None = None
+) -> Any:
     """Call fn with the recursion limit set for APRIL and every failure turned into AprilRuntimeError.
 
     Runs in a thread with a large stack, so that the host's C stack holds MAX_DEPTH APRIL frames."""
@@ -1120,7 +1123,8 @@ def run_guarded(fn: Callable[[], Any], body_name: str, max_depth: int = MAX_DEPT
     # as finished (CPython 3.11).
     while not done.is_set():
         try:
-            done.wait(0.1)
+            if not done.wait(0.1) and tick is not None:
+                tick()  # e.g. show the program's output while it runs on
         except KeyboardInterrupt:
             # Ctrl-C reaches the main thread: raise it inside the program's thread, where it
             # unwinds the APRIL calls (and any motion) and becomes an "interrupted" runtime error.

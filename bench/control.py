@@ -8,9 +8,10 @@ For each control period (1 ms and 28 ms), in one run:
     with the very twists the controller sent, replayed tick by tick (same contact, same
     physics, no runtime), so that controlled / bare is the runtime's overhead.
 
+Each pair is run --repeat times (default 3), alternating, and the fastest of each counts.
 Bars (issue 4): RTF >= 10 at 1 ms; overhead <= 2x bare stepping.
 
-    .venv/bin/python bench/control.py [--trace]
+    .venv/bin/python bench/control.py [--trace] [--repeat N]
 """
 
 from __future__ import annotations

@@ -116,9 +116,10 @@ def test_subprocess_end_to_end(tmp_path):
     assert r.returncode == 2 and "Traceback" not in r.stderr
 
 
+
 def test_ctrl_c_stops_a_running_program_with_a_runtime_error(tmp_path):
+    """Output shows while the program runs (flushed every 0.1 s); Ctrl-C ends it with exit 3."""
     import signal
-    import time
 
     src = "MODULE F;\nFROM InOut IMPORT WriteString, WriteLn;\nVAR i: INTEGER;\nBEGIN\n" \
           "  WriteString(\"start\"); WriteLn;\n  LOOP i := (i + 1) MOD 7 END\nEND F.\n"
@@ -126,11 +127,10 @@ def test_ctrl_c_stops_a_running_program_with_a_runtime_error(tmp_path):
     proc = subprocess.Popen([sys.executable, "-m", "april_lang", "run", path], stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True,
                             preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
-    assert proc.stdout is not None
-    assert proc.stdout.readline() == "start\n"  # the program is running its loop now
-    time.sleep(0.2)
-    proc.send_signal(signal.SIGINT)
     try:
+        assert proc.stdout is not None
+        assert proc.stdout.readline() == "start\n"  # the program is in its endless loop now
+        proc.send_signal(signal.SIGINT)
         _, err = proc.communicate(timeout=20)
     finally:
         proc.kill()

@@ -47,13 +47,13 @@ def run_april(path: Path, stdin: str = "", args: list[str] | None = None) -> Out
     driver = _driver()
     if driver is not None and not args:
         source = path.read_text()
-        with deadline(TIMEOUT_S, path):
+        with Deadline(TIMEOUT_S, path):
             result = driver.run_source(source, filename=str(path), stdin=stdin)
         return Outcome(result.status, result.stdout, result.stderr)
     return run_april_subprocess(path, stdin, args or [])
 
 
-class deadline:
+class Deadline:
     """Interrupt an in-process run after `seconds` (main thread only; elsewhere no limit)."""
 
     def __init__(self, seconds: float, path: Path):
@@ -63,7 +63,7 @@ class deadline:
         self.fired = True
         raise KeyboardInterrupt
 
-    def __enter__(self) -> deadline:
+    def __enter__(self) -> Deadline:
         try:
             self.previous = signal.signal(signal.SIGALRM, self._fire)
         except ValueError:  # not the main thread
