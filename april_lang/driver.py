@@ -44,6 +44,9 @@ class RunOptions:
 def parse(source: str, filename: str) -> Any:
     from april_lang.parser import parse_module
 
+    # The checker and compiler recurse over the tree, whose depth the parser bounds (200 levels);
+    # give them room for that.
+    sys.setrecursionlimit(max(sys.getrecursionlimit(), 20000))
     return parse_module(source, filename)
 
 
@@ -95,19 +98,30 @@ def make_context(out: Output, stdin: TextIO, options: RunOptions | None = None) 
         line = stdin.readline()
         return line if line else None
 
-    ctx = NativeContext(write=out.write, read_line=read_line, seed=options.seed)
-    ctx.options = options  # type: ignore[attr-defined]
+    ctx = NativeContext(write=out.write, read_line=read_line, seed=options.seed, options=options)
     ctx.make_robot = robot_factory(ctx, options)
     return ctx
 
 
 def robot_factory(ctx: NativeContext, options: RunOptions) -> Any:
-    """How the robot runtime is started on first use (None while the runtime offers no entry point)."""
+    """How the robot runtime is started on first use: april_lang.runtime.make_robot(ctx, options)
+    when the runtime offers one, else the runtime's Robot on a fresh simulated cell."""
     try:
         from april_lang.runtime import make_robot  # type: ignore[attr-defined]
     except ImportError:
-        return None
-    return lambda: make_robot(ctx, options)
+        make_robot = None
+    if make_robot is not None:
+        return lambda: make_robot(ctx, options)
+    return lambda: default_robot(options)
+
+
+def default_robot(options: RunOptions) -> Any:
+    from april_lang.runtime.robot import Robot
+    from sim.simcell import SimCell
+
+    period = int(options.period_ms) if float(options.period_ms).is_integer() else options.period_ms
+    backend = SimCell(seed=options.seed, gui=options.gui)
+    return Robot(backend, period_ms=period, seed=options.seed, trace_path=options.trace, max_steps=options.max_steps)
 
 
 def run_program(prog: Program, ctx: NativeContext, tick: Any = None) -> None:
@@ -171,8 +185,14 @@ class ReplSession:
     run-time, is reported and the session goes on. The REPL front end (cli) and tests
     drive it through feed()."""
 
-    def __init__(self, out: TextIO, err: TextIO, stdin: TextIO | None = None, options: RunOptions | None = None,
-                 natives: dict[str, NativeModule] | None = None):
+    def __init__(
+        self,
+        out: TextIO,
+        err: TextIO,
+        stdin: TextIO | None = None,
+        options: RunOptions | None = None,
+        natives: dict[str, NativeModule] | None = None,
+    ):
         from april_lang.compiler import Compiler
 
         self.out = Output(out)
@@ -210,7 +230,7 @@ class ReplSession:
         if chk.errors:
             return self.compile_errors(name, text, CompileErrors(chk.errors))
         self.prog.modules.update(self.info.natives)
-        self.compiler.add_procs(self.info.procs[self.nprocs:])
+        self.compiler.add_procs(self.info.procs[self.nprocs :])
         self.nprocs = len(self.info.procs)
         self.prog.source = text
         index = self.compiler.add_body(stmts, name)

@@ -258,6 +258,8 @@ class Translator:
         return name
 
     def push(self, e: str) -> None:
+        if len(e) > 240:
+            e = self.temp(e)  # keep generated expressions well inside the host parser's nesting limit
         self.stack.append(e)
 
     def pop(self) -> str:
@@ -369,7 +371,9 @@ class Translator:
         n = 0
         while n < len(starts):
             b = starts[n]
-            child = next((r for r in self.regions if r[0] == b and r != region and self.inside(r, region)), None)
+            child = next(
+                (r for r in self.regions if r[0] == b and r != region and self.inside(r, region)), None
+            )
             if child is None:
                 end = self.starts[self.starts.index(b) + 1] if b != self.starts[-1] else len(self.code.instrs)
                 self.block(b, end, region)
@@ -1138,7 +1142,9 @@ def interrupt(th: threading.Thread) -> None:
     import ctypes
 
     if th.ident is not None:
-        ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(th.ident), ctypes.py_object(KeyboardInterrupt))
+        ctypes.pythonapi.PyThreadState_SetAsyncExc(
+            ctypes.c_ulong(th.ident), ctypes.py_object(KeyboardInterrupt)
+        )
 
 
 class InternalError(Exception):

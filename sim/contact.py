@@ -158,8 +158,9 @@ def _touch(
 
 
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a × b for 3-vectors (np.cross costs ten times more on vectors this short)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+    """a × b for 3-vectors (np.cross costs ten times more on vectors this short; and
+    indexing numpy arrays element by element costs more than the arithmetic: plain floats)."""
+    return np.array(cross3(np.asarray(a).tolist(), np.asarray(b).tolist()))
 
 
 class ContactElement:
@@ -215,21 +216,22 @@ class ContactElement:
         for _, depth, normal, point in touches:
             n, p = normal.tolist(), point.tolist()
             r = [p[0] - c[0], p[1] - c[1], p[2] - c[2]]
-            v = [a + b for a, b in zip(v0, _cross3(w, r), strict=True)]  # velocity of the touching point
+            v = [a + b for a, b in zip(v0, cross3(w, r), strict=True)]  # velocity of the touching point
             vn = v[0] * n[0] + v[1] * n[1] + v[2] * n[2]
             f_normal = max(CONTACT_STIFFNESS * depth - CONTACT_DAMPING * vn, 0.0)
             v_t = [v[k] - vn * n[k] for k in range(3)]
             speed = math.sqrt(v_t[0] ** 2 + v_t[1] ** 2 + v_t[2] ** 2 + FRICTION_SMOOTHING**2)
             friction = FRICTION_MU * f_normal / speed
             f = [f_normal * n[k] - friction * v_t[k] for k in range(3)]
-            t = _cross3([p[0] - o[0], p[1] - o[1], p[2] - o[2]], f)
+            t = cross3([p[0] - o[0], p[1] - o[1], p[2] - o[2]], f)
             for k in range(3):
                 force[k] += f[k]
                 torque[k] += t[k]
         return ContactResult(np.array(force), np.array(torque), position.copy(), len(touches))
 
 
-def _cross3(a: list[float], b: list[float]) -> list[float]:
+def cross3(a: list[float], b: list[float]) -> list[float]:
+    """a × b for 3-vectors as plain floats (lists or tuples)."""
     return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 

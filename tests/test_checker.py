@@ -132,18 +132,23 @@ def test_pointer_forward_reference_and_records():
 
 
 def test_local_procedure_cannot_be_assigned():
-    decls = "TYPE F = PROCEDURE (INTEGER); VAR f: F;\nPROCEDURE Outer; PROCEDURE In(x: INTEGER); BEGIN END In;\n" \
-            "BEGIN f := In END Outer;"
+    decls = (
+        "TYPE F = PROCEDURE (INTEGER); VAR f: F;\nPROCEDURE Outer; PROCEDURE In(x: INTEGER); BEGIN END In;\n"
+        "BEGIN f := In END Outer;"
+    )
     [(_, _, msg)] = errors_of("", decls)
     assert "local procedure" in msg
 
 
 def test_native_module_checks_and_unions():
-    imports = "FROM Robot IMPORT CompMove, ForceSensor, ProxSensor, ForceDef, DistanceDef, After;\n" \
-              "FROM Frames IMPORT Null;"
+    imports = (
+        "FROM Robot IMPORT CompMove, ForceSensor, ProxSensor, ForceDef, DistanceDef, After;\n"
+        "FROM Frames IMPORT Null;"
+    )
     ok("  CompMove(ForceSensor, Null(), Null(), ForceDef(0, 0, 5, 0, 0, 0), After(1.0))", imports=imports)
-    [(line, col, msg)] = errors_of("  CompMove(ProxSensor, Null(), Null(), ForceDef(0, 0, 5, 0, 0, 0), After(1.0))",
-                                   imports=imports)
+    [(line, col, msg)] = errors_of(
+        "  CompMove(ProxSensor, Null(), Null(), ForceDef(0, 0, 5, 0, 0, 0), After(1.0))", imports=imports
+    )
     assert (line, col) == (6, 40) and "DISTANCES" in msg
     [(_, _, msg)] = errors_of("  CompMove(ForceSensor, Null(), Null(), 5, After(1.0))", imports=imports)
     assert "SETPOINT" in msg

@@ -13,7 +13,10 @@ import pytest
 
 from april_lang import cli
 
-HELLO = 'MODULE Hello;\nFROM InOut IMPORT WriteString, WriteLn;\nBEGIN\n  WriteString("hi"); WriteLn\nEND Hello.\n'
+HELLO = (
+    "MODULE Hello;\nFROM InOut IMPORT WriteString, WriteLn;\n"
+    'BEGIN\n  WriteString("hi"); WriteLn\nEND Hello.\n'
+)
 
 
 def write(tmp_path: Path, text: str, name: str = "p.april") -> str:
@@ -39,13 +42,15 @@ def test_check_ok_and_compile_error_format(tmp_path):
     assert status == 1 and out == ""
     lines = err.splitlines()
     assert lines[0] == f"{path}:4:15: error: undeclared identifier x"
-    assert lines[1] == '    WriteString(x); WriteLn'
+    assert lines[1] == "    WriteString(x); WriteLn"
     assert lines[2] == "  " + " " * 14 + "^"
 
 
 def test_runtime_error_format_and_exit_3(tmp_path):
-    src = "MODULE R;\nFROM InOut IMPORT WriteInt;\nVAR a: ARRAY [0..1] OF INTEGER; i: INTEGER;\n" \
-          "BEGIN\n  WriteInt(7, 0);\n  i := 2; a[i] := 0\nEND R.\n"
+    src = (
+        "MODULE R;\nFROM InOut IMPORT WriteInt;\nVAR a: ARRAY [0..1] OF INTEGER; i: INTEGER;\n"
+        "BEGIN\n  WriteInt(7, 0);\n  i := 2; a[i] := 0\nEND R.\n"
+    )
     path = write(tmp_path, src)
     status, out, err = main("run", path)
     assert status == 3 and out == "7"
@@ -91,7 +96,8 @@ def test_disasm_shows_instructions_with_source_lines(tmp_path):
 
 
 def test_repl_keeps_declarations_and_survives_errors():
-    text = "FROM InOut IMPORT WriteInt;\nVAR x: INTEGER;\nx := 4;\nx := y;\nx := x DIV 0;\nWriteInt(x * 10, 0);\n"
+    text = "FROM InOut IMPORT WriteInt;\nVAR x: INTEGER;\nx := 4;\nx := y;\n"
+    text += "x := x DIV 0;\nWriteInt(x * 10, 0);\n"
     status, out, err = main("repl", stdin=text)
     assert status == 0
     assert out == "40"
@@ -99,7 +105,10 @@ def test_repl_keeps_declarations_and_survives_errors():
 
 
 def test_stdin_reaches_the_program(tmp_path):
-    src = "MODULE I;\nFROM InOut IMPORT ReadInt, WriteInt;\nVAR n: INTEGER;\nBEGIN\n  ReadInt(n); WriteInt(n * 2, 0)\nEND I.\n"
+    src = (
+        "MODULE I;\nFROM InOut IMPORT ReadInt, WriteInt;\nVAR n: INTEGER;\n"
+        "BEGIN\n  ReadInt(n); WriteInt(n * 2, 0)\nEND I.\n"
+    )
     assert main("run", write(tmp_path, src), stdin="21\n") == (0, "42", "")
 
 
@@ -111,22 +120,28 @@ def test_subprocess_end_to_end(tmp_path):
     assert (r.returncode, r.stdout, r.stderr) == (0, "hi\n", "")
     r = subprocess.run([sys.executable, "-m", "april_lang", "run", bad], capture_output=True, text=True)
     assert r.returncode == 1 and ":4:" in r.stderr and "error:" in r.stderr
-    r = subprocess.run([sys.executable, "-m", "april_lang", "run", good, "--period", "99"], capture_output=True,
-                       text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "april_lang", "run", good, "--period", "99"], capture_output=True, text=True
+    )
     assert r.returncode == 2 and "Traceback" not in r.stderr
-
 
 
 def test_ctrl_c_stops_a_running_program_with_a_runtime_error(tmp_path):
     """Output shows while the program runs (flushed every 0.1 s); Ctrl-C ends it with exit 3."""
     import signal
 
-    src = "MODULE F;\nFROM InOut IMPORT WriteString, WriteLn;\nVAR i: INTEGER;\nBEGIN\n" \
-          "  WriteString(\"start\"); WriteLn;\n  LOOP i := (i + 1) MOD 7 END\nEND F.\n"
+    src = (
+        "MODULE F;\nFROM InOut IMPORT WriteString, WriteLn;\nVAR i: INTEGER;\nBEGIN\n"
+        '  WriteString("start"); WriteLn;\n  LOOP i := (i + 1) MOD 7 END\nEND F.\n'
+    )
     path = write(tmp_path, src)
-    proc = subprocess.Popen([sys.executable, "-m", "april_lang", "run", path], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True,
-                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "april_lang", "run", path],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL),
+    )
     try:
         assert proc.stdout is not None
         assert proc.stdout.readline() == "start\n"  # the program is in its endless loop now

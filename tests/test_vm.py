@@ -44,8 +44,13 @@ def runtime_error(decls: str, body: str):
         ("VAR i: INTEGER;", "i := MAX(INTEGER);\nINC(i)", 6, 1, "overflow"),
         ("VAR c: CARDINAL; i: INTEGER;", "i := -1;\nc := i", 6, 1, "out of range"),
         ("VAR ch: CHAR; i: INTEGER;", "i := 300;\nch := CHR(i)", 6, 7, "out of range"),
-        ("PROCEDURE F(x: INTEGER): INTEGER; BEGIN IF x > 0 THEN RETURN 1 END END F;",
-         "WriteInt(F(0), 0)", 3, 72, "without RETURN"),
+        (
+            "PROCEDURE F(x: INTEGER): INTEGER; BEGIN IF x > 0 THEN RETURN 1 END END F;",
+            "WriteInt(F(0), 0)",
+            3,
+            72,
+            "without RETURN",
+        ),
     ],
 )
 def test_runtime_checks(decls, body, line, col, words):
@@ -57,9 +62,11 @@ def test_runtime_checks(decls, body, line, col, words):
 
 
 def test_call_chain_innermost_first_and_output_kept():
-    decls = ("VAR a: ARRAY [0..2] OF INTEGER;\n"
-             "PROCEDURE Inner(i: INTEGER); BEGIN a[i] := 1 END Inner;\n"
-             "PROCEDURE Outer(i: INTEGER); BEGIN Inner(i + 1) END Outer;")
+    decls = (
+        "VAR a: ARRAY [0..2] OF INTEGER;\n"
+        "PROCEDURE Inner(i: INTEGER); BEGIN a[i] := 1 END Inner;\n"
+        "PROCEDURE Outer(i: INTEGER); BEGIN Inner(i + 1) END Outer;"
+    )
     r, err = runtime_error(decls, 'WriteString("before"); WriteLn;\nOuter(2)')
     assert r.stdout == "before\n"
     assert [site.proc for site in err.chain] == ["Inner", "Outer", "T (module body)"]
@@ -69,7 +76,10 @@ def test_call_chain_innermost_first_and_output_kept():
 
 def test_deep_recursion_is_a_clean_runtime_error():
     decls = "PROCEDURE R(n: INTEGER): INTEGER; BEGIN IF n = 0 THEN RETURN 0 END; RETURN R(n - 1) + 1 END R;"
-    r = run(decls, "WriteInt(R(MAX_OK), 0); WriteLn; WriteInt(R(100000), 0)".replace("MAX_OK", str(MAX_DEPTH - 10)))
+    r = run(
+        decls,
+        "WriteInt(R(MAX_OK), 0); WriteLn; WriteInt(R(100000), 0)".replace("MAX_OK", str(MAX_DEPTH - 10)),
+    )
     assert r.status == 3
     assert r.stdout == f"{MAX_DEPTH - 10}\n"
     assert "recursion too deep" in r.error.message
@@ -78,11 +88,14 @@ def test_deep_recursion_is_a_clean_runtime_error():
 
 def test_internal_error_path():
     """A Python exception escaping a library procedure is an internal error, exit 3, no traceback."""
+
     def broken(ctx):
         raise KeyError("oops")
 
     mods = dict(registry())
-    mods["Broken"] = NativeModule("Broken", "DEFINITION MODULE Broken; PROCEDURE Go; END Broken.", {"Go": broken})
+    mods["Broken"] = NativeModule(
+        "Broken", "DEFINITION MODULE Broken; PROCEDURE Go; END Broken.", {"Go": broken}
+    )
     src = "MODULE T;\nIMPORT Broken;\nBEGIN\n  Broken.Go\nEND T.\n"
     r = run_source(src, "t.mod", natives=mods)
     assert r.status == 3
@@ -134,8 +147,11 @@ def test_record_and_array_assignment_copies():
 
 
 def test_div_mod_follow_gm2():
-    r = run("VAR a, b: INTEGER;", "a := -7; b := 2; WriteInt(a DIV b, 0); WriteInt(a MOD b, 3);"
-                                  "a := 7; b := -2; WriteInt(a DIV b, 3); WriteInt(a MOD b, 3)")
+    r = run(
+        "VAR a, b: INTEGER;",
+        "a := -7; b := 2; WriteInt(a DIV b, 0); WriteInt(a MOD b, 3);"
+        "a := 7; b := -2; WriteInt(a DIV b, 3); WriteInt(a MOD b, 3)",
+    )
     assert r.stdout == "-4  1 -3  1"
 
 
@@ -158,8 +174,10 @@ def test_safety_stop_is_exit_4_with_chain():
 
     mods = dict(registry())
     mods["Arm"] = NativeModule("Arm", "DEFINITION MODULE Arm; PROCEDURE Push; END Arm.", {"Push": stop})
-    src = "MODULE T;\nIMPORT Arm; FROM InOut IMPORT WriteLn;\nPROCEDURE P; BEGIN WriteLn; Arm.Push END P;\n" \
-          "BEGIN\n  P\nEND T.\n"
+    src = (
+        "MODULE T;\nIMPORT Arm; FROM InOut IMPORT WriteLn;\nPROCEDURE P; BEGIN WriteLn; Arm.Push END P;\n"
+        "BEGIN\n  P\nEND T.\n"
+    )
     r = run_source(src, "t.mod", natives=mods)
     assert r.status == 4 and r.stdout == "\n"
     assert r.stderr.startswith("t.mod:3:29: runtime error: over force on z: 70.0 N")
@@ -167,9 +185,11 @@ def test_safety_stop_is_exit_4_with_chain():
 
 
 def test_var_parameters_of_natives_and_opaque_values():
-    src = ("MODULE T;\nFROM InOut IMPORT WriteInt, WriteLn, ReadInt, Read, Write, ReadString, WriteString;\n"
-           "VAR a: ARRAY [0..3] OF INTEGER; c: CHAR; s: ARRAY [0..9] OF CHAR;\n"
-           "BEGIN\n  ReadInt(a[2]); Read(c); Read(c); ReadString(s);\n"
-           "  WriteInt(a[2] + 1, 0); Write(c); WriteString(s); WriteLn\nEND T.\n")
+    src = (
+        "MODULE T;\nFROM InOut IMPORT WriteInt, WriteLn, ReadInt, Read, Write, ReadString, WriteString;\n"
+        "VAR a: ARRAY [0..3] OF INTEGER; c: CHAR; s: ARRAY [0..9] OF CHAR;\n"
+        "BEGIN\n  ReadInt(a[2]); Read(c); Read(c); ReadString(s);\n"
+        "  WriteInt(a[2] + 1, 0); Write(c); WriteString(s); WriteLn\nEND T.\n"
+    )
     r = run_source(src, "t.mod", stdin="41 xword rest\n")
     assert (r.status, r.stdout) == (0, "42word\n")  # ReadInt eats the blank after 41

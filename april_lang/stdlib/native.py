@@ -14,7 +14,12 @@ Calling convention (the VM's side of the contract):
   (``TYPE FRAME;`` in the interface) -> any Python object the module made.
   Opaque values are treated as immutable (a procedure that changes one through a
   VAR parameter stores a new object), so assignment copies, as SPEC §3 wants.
-- A VAR parameter arrives as a Ref: ``ref.get()`` and ``ref.set(value)``.
+- A VAR parameter arrives as a Ref: ``ref.get()`` and ``ref.set(value)``, in the
+  representation above (a VAR CHAR's Ref takes and gives str; a VAR ARRAY OF CHAR's Ref
+  gives the string up to 0C and stores a str with 0C padding, truncating to the array).
+- Arrays and records (rare in interfaces) are Python lists, elements in order (records:
+  fields in declaration order); a VAR one arrives as a Ref whose get() is the list itself.
+- A result of type CHAR is a str of length 1; others as above.
 - Failures: raise april_lang.runtime.errors.RuntimeFault (a runtime error at the
   call's position, exit 3) or SafetyStop (exit 4); the VM adds the position and the
   APRIL call chain. Never let another exception escape.
@@ -80,6 +85,9 @@ class NativeContext:
     col: int = 0
     # Per-module state of native modules (InOut's Done, Storage's heap, ...), by module name.
     state: dict[str, Any] = field(default_factory=dict)
+    # The options of `april run` (driver.RunOptions: trace, plot, snapshot, gui, period_ms, seed,
+    # max_steps), None outside a run.
+    options: Any = None
 
     @property
     def robot(self) -> Any:

@@ -94,16 +94,82 @@ class RayCone:
 
     def cast(self, client_id: int, poses: np.ndarray) -> RayHits:
         """Cast from each pose (n, 4, 4) in the world."""
-        n, k = len(poses), len(self.directions)
-        world = (poses[:, :3, :] @ self._columns).transpose(0, 2, 1)  # (n, 3k, 3)
-        starts, ends = world[:, :k].reshape(n * k, 3), world[:, k : 2 * k].reshape(n * k, 3)
-        results = p.rayTestBatch(starts, ends, numThreads=1, physicsClientId=client_id)
+        return self.mount(np.asarray(poses, dtype=float).reshape(-1, 4, 4)).cast(client_id, _EYE4)
+
+    def mount(self, frames: np.ndarray) -> RayBundle:
+        """The cone at each of the fixed frames (n, 4, 4) of a carrier (the sensors on the
+        flange), ready to be cast from wherever the carrier is."""
+        frames = np.asarray(frames, dtype=float).reshape(-1, 4, 4)
+        n, k = len(frames), len(self.directions)
+        # (n, 4, [starts | ends | directions] × k) → (4, [starts of all | ends of all | directions of all])
+        columns = (frames @ self._columns).reshape(n, 4, 3, k).transpose(1, 2, 0, 3).reshape(4, 3, n * k)
+        columns[:, 2] *= -1.0  # directions reversed: cos θ is then (−direction) · normal as it stands
+        length = np.tile(self._cast_length, n)
+        return RayBundle(columns.transpose(1, 2, 0), length, np.full(n * k, self.backset), [(n, k)])
+
+
+_EYE4 = np.eye(4)
+
+
+class RayBundle:
+    """Rays fixed to a carrier (the cones of sensors on the flange), cast with one
+    rayTestBatch. Sampling is the hot path of the sensors, so everything that does not
+    move is done once: the rays, in the carrier's frame, are the rows of one matrix, and
+    one product with the carrier's pose takes all their starts, ends and directions into
+    the world. Bundles join (a + b: the IR array's and the ultrasound's beams in one
+    cast) and their hits come back part by part."""
+
+    def __init__(self, rows: np.ndarray, length: np.ndarray, backset: np.ndarray, shapes: list) -> None:
+        """rows (3, m, 4): homogeneous ray starts, ray ends and reversed directions in the
+        carrier's frame; length (m,) of each ray from its start; backset (m,) of each start
+        behind its sensor's origin; shapes: (sensors, rays per sensor) of each part."""
+        self._rows = rows
+        self.count = rows.shape[1]
+        self._flat = np.ascontiguousarray(rows.reshape(3 * self.count, 4))  # the product comes out C-ordered
+        self._length, self._backset = length, backset
+        self.shapes = shapes
+        ends = np.cumsum([n * k for n, k in shapes]).tolist()
+        self._spans = list(zip([0, *ends[:-1]], ends, strict=True))  # each part's rays
+        # what a part whose rays met nothing reports: body −1, the distance of the ray's end, cos 0
+        self._misses = []
+        for (n, k), (start, end) in zip(shapes, self._spans, strict=True):
+            nothing = (-1,) * (n * k)
+            reach = (length[start:end] - backset[start:end]).reshape(n, k)
+            self._misses.append(RayHits(nothing, nothing, reach, np.zeros((n, k))))
+
+    def __add__(self, other: RayBundle) -> RayBundle:
+        return RayBundle(
+            np.concatenate([self._rows, other._rows], axis=1),
+            np.concatenate([self._length, other._length]),
+            np.concatenate([self._backset, other._backset]),
+            self.shapes + other.shapes,
+        )
+
+    def rays(self, carrier: np.ndarray) -> np.ndarray:
+        """All rays in the world, (3m, 3): the starts, then the ends, then the directions reversed."""
+        return self._flat @ carrier[:3].T
+
+    def cast(self, client_id: int, carrier: np.ndarray) -> RayHits:
+        """Cast the rays of a one-part bundle with the carrier at `carrier` (4×4, world)."""
+        (hits,) = self.cast_parts(client_id, carrier)
+        return hits
+
+    def cast_parts(self, client_id: int, carrier: np.ndarray) -> list[RayHits]:
+        """Cast all rays with the carrier at `carrier` (4×4, world): the RayHits of each part."""
+        world, m = self.rays(carrier), self.count
+        results = p.rayTestBatch(world[:m], world[m : 2 * m], numThreads=1, physicsClientId=client_id)
         body, link, fraction, _, normals = zip(*results, strict=True)
-        along = np.fromiter(fraction, float, n * k).reshape(n, k) * self._cast_length - self.backset
+        if max(body) < 0:  # nothing met: the common case of the short IR rays in free space
+            return self._misses
+        along = np.fromiter(fraction, float, m) * self._length - self._backset
+        normals = np.fromiter(chain.from_iterable(normals), float, 3 * m).reshape(m, 3)
         # cos θ = −(ray direction) · normal; a ray that met nothing has a zero normal
-        normals = np.fromiter(chain.from_iterable(normals), float, 3 * n * k).reshape(n, k, 3)
-        cos_inc = -np.einsum("nki,nki->nk", world[:, 2 * k :], normals)
-        return RayHits(body, link, np.maximum(along, 0.0), np.maximum(cos_inc, 0.0))
+        distance = np.maximum(along, 0.0)
+        cos_incidence = np.maximum(np.einsum("ki,ki->k", world[2 * m :], normals), 0.0)
+        return [
+            RayHits(body[i:j], link[i:j], distance[i:j].reshape(shape), cos_incidence[i:j].reshape(shape))
+            for shape, (i, j) in zip(self.shapes, self._spans, strict=True)
+        ]
 
 
 class InfraredArray:
@@ -127,20 +193,30 @@ class InfraredArray:
     def rays_per_sensor(self) -> int:
         return len(self._cone.directions)
 
+    def mount(self, frames: np.ndarray) -> RayBundle:
+        """The array's beams at fixed frames (n, 4, 4) of a carrier, for sample_hits()."""
+        return self._cone.mount(frames)
+
     # ------------------------------------------------------------ sampling
     def intensity(self, client_id: int, poses_world: list[np.ndarray], material_of: MaterialOf) -> np.ndarray:
         """The noise-free, unquantized reading of each sensor, in counts (the mean of many samples)."""
-        poses = np.asarray(poses_world, dtype=float).reshape(-1, 4, 4)
-        hits = self._cone.cast(client_id, poses)
+        return self.intensity_of(self._cone.cast(client_id, poses_world), material_of)
+
+    def intensity_of(self, hits: RayHits, material_of: MaterialOf) -> np.ndarray:
+        """intensity() of rays already cast (the beams of this array, sensor-major)."""
         if max(hits.body) < 0:  # nothing within range: the common case in free space
-            return np.zeros(len(poses))
+            return np.zeros(len(hits.distance))
         rho = self._reflectances(hits, material_of)  # 0 for a ray that met nothing
         falloff = (NEAR_FIELD / (hits.distance + NEAR_FIELD)) ** 2
         return GAIN_COUNTS * (rho * falloff) @ self._weights
 
     def sample(self, client_id: int, poses_world: list[np.ndarray], material_of: MaterialOf) -> np.ndarray:
         """Raw readings, one per pose (RF LF RC LC RE LE for the gripper), in counts; 0 is no echo."""
-        mean = self.intensity(client_id, poses_world, material_of)
+        return self.sample_hits(self._cone.cast(client_id, poses_world), material_of)
+
+    def sample_hits(self, hits: RayHits, material_of: MaterialOf) -> np.ndarray:
+        """sample() of rays already cast (by a RayBundle of mount(), say)."""
+        mean = self.intensity_of(hits, material_of)
         noise = self._rng.standard_normal(len(mean))
         if self._noise:
             mean = mean + noise * np.hypot(NOISE_FLOOR_COUNTS, NOISE_RELATIVE * mean)
