@@ -158,8 +158,6 @@ class Checker:
         self.proc = None
         for imp in tree.imports:
             self.import_(imp)
-        for _key in native.unions:
-            pass  # union types are declared opaque in the interface; handled below
         for decl in tree.decls:
             if isinstance(decl, A.TypeDecl) and decl.typ is None:
                 members = native.unions.get(decl.name.name, ())
@@ -591,9 +589,14 @@ class Checker:
         if isinstance(target, T.Subrange) and isinstance(e.const_value, int):
             if not target.lo <= e.const_value <= target.hi:
                 self.error(e.pos, f"constant {e.const_value} is out of the range of {target}")
-        elif kind_of(bt) == "card" and isinstance(e.const_value, int) and not isinstance(e.const_value, bool):
-            if e.const_value < 0:
-                self.error(e.pos, f"constant {e.const_value} is out of the range of CARDINAL")
+        elif (
+            kind_of(bt) in ("card", "int")
+            and isinstance(e.const_value, int)
+            and not isinstance(e.const_value, bool)
+        ):
+            lo, hi = (0, T.CARD_MAX) if kind_of(bt) == "card" else (T.INT_MIN, T.INT_MAX)
+            if not lo <= e.const_value <= hi:
+                self.error(e.pos, f"constant {e.const_value} is out of the range of {bt} (overflow)")
 
     def check_assign(self, target: T.Type, e: A.Expr, what: str) -> None:
         vt = e.type
@@ -1038,11 +1041,7 @@ class Checker:
                     self.error(
                         a.pos, f"type mismatch: {what} expects {type_name(p.type)}, found {type_name(at)}"
                     )
-            elif not self.same(p.type, at) and not (
-                # CARDINAL/INTEGER VAR parameters are interchangeable in gm2 only for identical types,
-                # but subranges of the same host are not: keep Modula-2's identity rule.
-                False
-            ):
+            elif not self.same(p.type, at):  # a VAR parameter needs the identical type
                 self.error(
                     a.pos, f"type mismatch: {what} (VAR) expects {type_name(p.type)}, found {type_name(at)}"
                 )
@@ -1278,11 +1277,13 @@ class Checker:
         if name == "ORD":
             if not (T.is_ordinal(t) or is_char_like(t)):
                 return self.std_arg_error(a, name, "a value of an ordinal type", t)
-            self.coerce(a, T.CHAR) if isinstance(t, T.StringType) else None
+            if isinstance(t, T.StringType):
+                self.coerce(a, T.CHAR)
             v = a.const_value
             if v is not None:
                 node.const_value = int(v)
-            return WHOLE
+                return T.ZZ  # a constant ORD mixes with INTEGER and CARDINAL
+            return T.CARDINAL  # as in gm2: ORD(c) + i with an INTEGER i is a type error
         if name == "TRUNC":
             if not T.is_real(t):
                 return self.std_arg_error(a, name, "a REAL", t)

@@ -151,7 +151,7 @@ def cmd_disasm(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 
 
 def cmd_repl(out: TextIO, err: TextIO, stdin: TextIO) -> int:
-    from april_lang.driver import run_repl
+    from april_lang.repl import run_repl
 
     return run_repl(stdin, out, err)
 

@@ -13,7 +13,7 @@ from april_lang import ast as A
 from april_lang import types as T
 from april_lang.checker import WHOLE, ModuleInfo, WithField
 from april_lang.chunk import Code, NativeProc, Program
-from april_lang.symbols import ConstSym, ProcSym, VarSym
+from april_lang.symbols import ProcSym, VarSym
 
 CMP_OPS = {"=": "EQ", "#": "NE", "<": "LT", "<=": "LE", ">": "GT", ">=": "GE"}
 NEGATED = {"EQ": "NE", "NE": "EQ", "LT": "GE", "GE": "LT", "GT": "LE", "LE": "GT"}
@@ -797,6 +797,3 @@ def range_of(t: T.Type) -> tuple[int | None, int | None]:
 
 def compile_program(mod: A.Module, info: ModuleInfo, filename: str, source: str) -> Program:
     return Compiler(info, filename, source).compile_module(mod)
-
-
-__all__ = ["compile_program", "Compiler", "shape_of", "ConstSym"]

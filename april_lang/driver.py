@@ -73,6 +73,7 @@ class Output:
         self.stream = stream
         self.parts: list[str] = []
         self.lock = threading.Lock()
+        self.broken = False
 
     def write(self, text: str) -> None:
         with self.lock:
@@ -85,9 +86,29 @@ class Output:
         with self.lock:
             text = "".join(self.parts)
             self.parts.clear()
-        if text:
-            self.stream.write(text)
-        self.stream.flush()
+        if self.broken:
+            return
+        try:
+            if text:
+                self.stream.write(text)
+            self.stream.flush()
+        except BrokenPipeError:
+            # The reader went away (april run prog | head): drop further output quietly.
+            self.broken = True
+            discard_stdout(self.stream)
+
+
+def discard_stdout(stream: TextIO) -> None:
+    """Point a broken standard output at /dev/null, so that the interpreter's exit does not complain."""
+    import os
+
+    try:
+        fd = stream.fileno()
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, fd)
+        os.close(devnull)
+    except (OSError, ValueError, io.UnsupportedOperation):
+        pass
 
 
 def make_context(out: Output, stdin: TextIO, options: RunOptions | None = None) -> NativeContext:
@@ -121,7 +142,9 @@ def default_robot(options: RunOptions) -> Any:
 
     period = int(options.period_ms) if float(options.period_ms).is_integer() else options.period_ms
     backend = SimCell(seed=options.seed, gui=options.gui)
-    return Robot(backend, period_ms=period, seed=options.seed, trace_path=options.trace, max_steps=options.max_steps)
+    return Robot(
+        backend, period_ms=period, seed=options.seed, trace_path=options.trace, max_steps=options.max_steps
+    )
 
 
 def run_program(prog: Program, ctx: NativeContext, tick: Any = None) -> None:
@@ -201,7 +224,7 @@ class ReplSession:
         self.info = self.checker.begin_session("REPL")
         self.compiler = Compiler(self.info, "<repl>", "")
         self.prog = self.compiler.prog
-        self.prog.codes.append(Compiler_empty_body())
+        self.prog.codes.append(empty_body())
         self.ctx = make_context(self.out, stdin or io.StringIO(""), options)
         self.machine: Machine | None = None
         self.nprocs = 0
@@ -261,7 +284,8 @@ class ReplSession:
         return EXIT_COMPILE
 
 
-def Compiler_empty_body() -> Any:  # noqa: N802 -- a factory named for what it makes
+def empty_body() -> Any:
+    """Code 0 of a REPL session: the module body, which is empty (each input is a body of its own)."""
     from april_lang.chunk import Code
 
     code = Code("REPL", 0)

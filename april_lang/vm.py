@@ -321,6 +321,7 @@ class Translator:
                 leaders.update(self.case_targets(a))
         leaders = {x for x in leaders if x < len(code.instrs)}
         self.starts = sorted(leaders)
+        self.reachable = self.reachable_blocks()
         self.multi = len(self.starts) > 1
         self.entry_depth: dict[int, int] = {0: 0}
         self.regions = self.loop_regions()
@@ -338,6 +339,29 @@ class Translator:
         self.lines += body
         self.positions += body_pos
         return "\n".join(self.lines) + "\n"
+
+    def reachable_blocks(self) -> set[int]:
+        """The blocks control can reach from the entry (code after a RETURN is not translated)."""
+        instrs = self.code.instrs
+        end_of = {
+            b: (self.starts[n + 1] if n + 1 < len(self.starts) else len(instrs))
+            for n, b in enumerate(self.starts)
+        }
+        seen: set[int] = set()
+        todo = [0]
+        while todo:
+            b = todo.pop()
+            if b in seen or b not in end_of:
+                continue
+            seen.add(b)
+            op, a, _ = instrs[end_of[b] - 1]
+            if op in JUMPS:
+                todo.append(a)
+            elif op == "CASE_JUMP":
+                todo += self.case_targets(a)
+            if op not in TERMINATORS:
+                todo.append(end_of[b])
+        return seen
 
     def case_targets(self, k: int) -> list[int]:
         table, ranges, default = self.prog.constants[k]
@@ -376,7 +400,8 @@ class Translator:
             )
             if child is None:
                 end = self.starts[self.starts.index(b) + 1] if b != self.starts[-1] else len(self.code.instrs)
-                self.block(b, end, region)
+                if b in self.reachable:
+                    self.block(b, end, region)
                 n += 1
                 continue
             inner = [x for x in starts if child[0] <= x <= child[1]]

@@ -9,7 +9,9 @@ every 4 ms, and every 1 ms, all in the same run so the ratios compare:
   compliant  the peg presses on the contour and slides along it under a Cartesian
              velocity command (what a CompMove does every tick: DLS Jacobian, contact)
 
-The bar (issue 3): at least 20x real time with the sensors read every 4 ms.
+The bar (issue 3): at least 20x real time with the sensors read every 4 ms. Each row is
+the best of --repeats runs (other jobs on the machine only slow a run down), wall-clock and
+CPU time of this process taken separately; the CPU figures hold up on a loaded machine.
 """
 
 from __future__ import annotations
@@ -71,7 +73,7 @@ def run(sim: SimCell, seconds: float, sensor_period: float | None) -> tuple[floa
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seconds", type=float, default=1.0, help="simulated seconds per measurement")
-    parser.add_argument("--repeats", type=int, default=3, help="measurements per row; the best is shown")
+    parser.add_argument("--repeats", type=int, default=5, help="measurements per row; the best is shown")
     args = parser.parse_args()
     sim = SimCell(seed=0)
     print(
@@ -79,24 +81,29 @@ def main() -> None:
         f"of {args.seconds:g} s simulated per row"
     )
     print(
-        f"{'scene':<10} {'sensors':<12} {'sim s / wall s':>15} {'sim s / CPU s':>14} {'wall us per tick':>17}"
+        f"{'scene':<10} {'sensors':<12} {'sim s / wall s':>15} {'sim s / CPU s':>14} "
+        f"{'CPU ms per sim s':>17} {'wall us per tick':>17}"
     )
     results = {}
     for scene in ("hold", "compliant"):
         for label, period in (("none", None), ("every 4 ms", 0.004), ("every 1 ms", 0.001)):
-            best = (0.0, 0.0)
-            for _ in range(args.repeats):  # the best of a few: other jobs on the machine only slow it down
+            ratio, cpu_ratio = 0.0, 0.0
+            for _ in range(args.repeats):
                 set_up(sim, scene)
-                best = max(best, run(sim, args.seconds, period))
-            ratio, cpu_ratio = best
-            results[(scene, label)] = ratio
+                wall, cpu = run(sim, args.seconds, period)
+                ratio, cpu_ratio = max(ratio, wall), max(cpu_ratio, cpu)
+            results[(scene, label)] = ratio, cpu_ratio
             print(
-                f"{scene:<10} {label:<12} {ratio:>14.1f}x {cpu_ratio:>13.1f}x {1e6 * sim.tick / ratio:>17.0f}"
+                f"{scene:<10} {label:<12} {ratio:>14.1f}x {cpu_ratio:>13.1f}x "
+                f"{1000 / cpu_ratio:>17.1f} {1e6 * sim.tick / ratio:>17.0f}"
             )
     sim.close()
-    bar = results[("hold", "every 4 ms")]
+    bar, cpu_bar = results[("hold", "every 4 ms")]
     verdict = "met" if bar >= 20 else "NOT met"
-    print(f"bar: >= 20x real time with sensors every 4 ms (hold): {bar:.1f}x -> {verdict}")
+    print(
+        f"bar: >= 20x real time with sensors every 4 ms (hold): {bar:.1f}x wall "
+        f"({cpu_bar:.1f}x CPU) -> {verdict}"
+    )
 
 
 if __name__ == "__main__":

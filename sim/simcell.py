@@ -37,7 +37,7 @@ from sim.contact import (
 )
 from sim.make_urdf import URDF_PATH
 from sim.sensors.force import ForceTorqueSensor
-from sim.sensors.infrared import InfraredArray, RayHits
+from sim.sensors.infrared import InfraredArray
 from sim.sensors.ultrasound import Ultrasound
 
 TOOL_NAMES = ("peg", "sharp_peg", "none")
@@ -121,11 +121,6 @@ class SimCell:
         self._us = Ultrasound(us_rng)
         self._ir_rays = self._ir.mount(_IR_STACK)  # the beams on the flange, cast from its pose
         self._us_rays = self._us.mount(P.ULTRASOUND_FRAME)
-        self._both_rays = self._ir_rays + self._us_rays
-        self._hits: dict[str, RayHits] = {}  # the ray sensors' hits cast in tick _hits_tick
-        self._hits_tick = -1
-        self._read_now: set[str] = set()  # the ray sensors read in tick _hits_tick
-        self._read_last: set[str] = set()  # those read in the tick before it in which any was
 
         self._tools = _tool_infos()
         self._tool = self._tools["peg"]
@@ -186,9 +181,7 @@ class SimCell:
         if not self._contact.may_touch(state[4]):  # the cheap test first: most ticks end here
             return None
         pose = self._tick_pose()
-        return self._contact.wrench(
-            pose[:3, 3], pose[:3, :3], np.array(state[0]), np.array(state[6]), np.array(state[7])
-        )
+        return self._contact.wrench(pose[:3, 3], pose[:3, :3], state[0], state[6], state[7])
 
     def _tick_pose(self) -> np.ndarray:
         """The tool link's frame (world) this tick, from the state fetched after the step;
@@ -248,7 +241,6 @@ class SimCell:
         self._velocities = [_STILL] * (ACCEL_WINDOW + 1)
         self._last_contact = None
         self._pose_tick = -1
-        self._hits = {}
 
     # ---------------------------------------------------------- tools
     def tools(self) -> dict[str, ToolInfo]:
@@ -314,7 +306,10 @@ class SimCell:
         return self._ft.read(self.true_wrench())
 
     def read_ir(self) -> np.ndarray:
-        return self._ir.sample_hits(self._ray_hits("ir"), self.cell.material_of)
+        self._tick_pose()
+        rays, client, flange = self._ir_rays, self.client, self._flange
+        hits = rays.cast(client, flange) if rays.may_meet(client, flange, self.arm) else rays.misses
+        return self._ir.sample_hits(hits, self.cell.material_of)
 
     def ir_calibration(self, material: str) -> tuple[np.ndarray, np.ndarray]:
         return self._ir.calibration(material)
@@ -326,28 +321,9 @@ class SimCell:
         return float(self._ir.max_range)
 
     def read_ultrasound(self) -> float | None:
-        return self._us.sample_hits(self._ray_hits("us"))
+        self._tick_pose()
+        return self._us.sample_hits(self._us_rays.cast(self.client, self._flange))
 
-    def _ray_hits(self, sensor: str) -> RayHits:
-        """What the rays of `sensor` ("ir" or "us") meet this tick. Sensors read in the same
-        tick are cast together (one rayTestBatch and one pass over its results instead of
-        two, ~10 µs): if the IR array and the ultrasound were both read in the last tick in
-        which either was, the first of them read now casts both beams and the other takes
-        its hits from there. Within a tick nothing moves, so the hits are the same as if
-        each had cast its own; only a body added between the two reads would be missed."""
-        if self._hits_tick != self._ticks:
-            if self._read_now:
-                self._read_last = self._read_now
-            self._hits, self._hits_tick, self._read_now = {}, self._ticks, set()
-        self._read_now.add(sensor)
-        if sensor not in self._hits:
-            self._tick_pose()
-            if len(self._read_last) == 2:
-                self._hits["ir"], self._hits["us"] = self._both_rays.cast_parts(self.client, self._flange)
-            else:
-                rays = self._ir_rays if sensor == "ir" else self._us_rays
-                self._hits[sensor] = rays.cast(self.client, self._flange)
-        return self._hits[sensor]
 
     # ---------------------------------------------------------- world model
     def objects(self) -> dict[str, np.ndarray]:

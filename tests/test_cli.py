@@ -151,3 +151,25 @@ def test_ctrl_c_stops_a_running_program_with_a_runtime_error(tmp_path):
         proc.kill()
     assert proc.returncode == 3
     assert f"{path}:6:3: runtime error: interrupted" in err
+
+
+def test_repl_session_api_statuses():
+    from april_lang.driver import ReplSession
+
+    out, err = io.StringIO(), io.StringIO()
+    s = ReplSession(out, err)
+    assert s.feed("FROM InOut IMPORT WriteInt;") == 0
+    assert s.feed("TYPE P = POINTER TO INTEGER; VAR p: P; a: ARRAY [0..2] OF INTEGER;") == 0
+    assert (
+        s.feed(
+            "PROCEDURE Sum(): INTEGER; VAR k, t: INTEGER; BEGIN t := 0;\n"
+            "FOR k := 0 TO 2 DO t := t + a[k] END; RETURN t END Sum;"
+        )
+        == 0
+    )
+    assert s.feed("a[0] := 1; a[2] := 5; WriteInt(Sum(), 0)") == 0
+    assert s.feed("a[3] := 1") == 1  # constant index out of range: a compile error
+    assert s.feed("p := NIL; p^ := 1") == 3
+    assert s.feed("WriteInt(a[2], 2)") == 0
+    assert out.getvalue() == "6 5"
+    assert "NIL" in err.getvalue()

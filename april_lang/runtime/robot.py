@@ -19,6 +19,7 @@ ends with that Status.
 from __future__ import annotations
 
 import math
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -45,7 +46,12 @@ DEFAULT_PERIOD_MS = 28
 DEFAULT_SPEED = 50.0  # mm/s
 STILL_QD = math.radians(0.02)  # rad/s: "still" after a stop
 STOP_MAX = 2.0  # s: longest wait for the arm to come to rest after a stop
-TARE_SAMPLES = 16
+# Tare averages this many readings, one per servo tick with the arm held (64 ms at 1 ms):
+# readings of one instant share the sim's acceleration jitter (its load reads m·(a − g),
+# a averaged over 8 ticks), which leaves ±0.02 N of bias on fx/fy; over 64 ticks ±0.005 N.
+# At the peg tip, 145 mm below the sensor, 0.02 N of fy is 0.003 N·m of mx: as much as the
+# ball-ended peg's restoring torque 6° off the normal at 5 N (Fig. 4a, docs/paper_examples.md).
+TARE_SAMPLES = 64
 
 
 @dataclass
@@ -124,11 +130,20 @@ class Robot:
         self.force_cms = self.wrench_to(self.sensor_in_flange_mm)
         self.motion = self.context("Idle", self.tool_mm, False)
         self.prev_force: np.ndarray | None = None
+        # Set by the REPL's Ctrl-C handler (another thread): the next control period stops
+        # the arm as a safety stop does and raises RuntimeFault("interrupted").
+        self.interrupt = threading.Event()
         self.tare()
 
     # ================================================================ the period loop
 
     def begin_period(self, name: str) -> Sample:
+        if self.interrupt.is_set():
+            self.interrupt.clear()
+            self._halt_arm(name, "Interrupted", row_written=False)
+            self.flush()
+            self.motion = self.context("Idle", self.tool_mm, False)
+            raise RuntimeFault("interrupted")
         if self.max_steps is not None and self.steps >= self.max_steps:
             self._halt_arm(name, "MaxSteps", row_written=False)
             self.flush()
@@ -394,7 +409,13 @@ class Robot:
         if refused is not None:
             return self.refuse(*refused)
         prox = sensor == Sensor.ProxSensor or move.needs_prox()
-        return self.run_motion("CompMove", move.ref, prox, move.run)
+        if self.trace is not None:
+            self.trace.setpoint = setpoint  # the trace's setpoint columns
+        try:
+            return self.run_motion("CompMove", move.ref, prox, move.run)
+        finally:
+            if self.trace is not None:
+                self.trace.setpoint = None
 
     def status(self) -> Status:
         return self.last_status
@@ -421,8 +442,15 @@ class Robot:
         return NO_ECHO if u is None else u * 1000.0
 
     def tare(self) -> None:
-        raw = np.mean([self.backend.read_force() for _ in range(TARE_SAMPLES)], axis=0)
-        self.force_reader.tare(raw, self.backend.flange_pose())
+        """Zero the force sensor with the load it carries now: the mean of TARE_SAMPLES readings
+        over as many servo ticks, the arm held where it is."""
+        b = self.backend
+        b.hold()
+        raws = []
+        for _ in range(TARE_SAMPLES):
+            raws.append(b.read_force())
+            b.step(b.tick)
+        self.force_reader.tare(np.mean(raws, axis=0), b.flange_pose())
 
     def surface(self, name: str) -> None:
         known = self.backend.ir_materials()

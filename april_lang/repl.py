@@ -1,0 +1,378 @@
+"""`april repl` (and `april` alone): an interactive session against a live workcell.
+
+An input is read line by line until it parses (april_lang.parser.parse_repl): an open
+IF, loop or PROCEDURE continues on a second prompt. Imports, declarations and the
+state of the cell persist from input to input (driver.ReplSession); an error is
+reported in the format of SPEC §5 and the session goes on. Lines that start with ':'
+are commands of the session itself (HELP lists them).
+
+Ctrl-C: at the prompt it drops the input being typed. While a motion runs, the SIGINT
+handler only sets the Robot's interrupt flag; the runtime checks it every control
+period, stops the arm as it stops on a safety stop (hold, wait until still) and raises
+RuntimeFault("interrupted"), which the session reports as a runtime error. Outside a
+motion (a long computation) the handler raises KeyboardInterrupt, which the VM turns
+into the same "interrupted" error.
+
+Standard input that is not a terminal is read without prompts or banner, so a
+scripted session prints only what its program prints (and errors on stderr).
+"""
+
+from __future__ import annotations
+
+import io
+import os
+import signal
+import sys
+import tempfile
+from typing import Any, TextIO
+
+from april_lang import ast as A
+from april_lang.driver import ReplSession, RunOptions
+from april_lang.errors import (
+    EXIT_COMPILE,
+    EXIT_OK,
+    EXIT_USAGE,
+    AprilRuntimeError,
+    CompileErrors,
+    format_compile_error,
+    format_runtime_error,
+)
+
+PROMPT, MORE = "april> ", "  ...> "
+HISTORY_FILE = "~/.april_history"
+HISTORY_LENGTH = 1000
+
+BANNER = "APRIL interactive session: declarations and statements run as you type them. :help for help."
+
+HELP = """Type imports, declarations (CONST, TYPE, VAR, PROCEDURE) and statements; each input runs
+as soon as it is complete (an open IF, loop or PROCEDURE asks for more lines on "  ...> ").
+What you declare and import stays declared; the arm stays where it went.
+
+  :help          this text
+  :reset         a fresh cell (arm at READY) and no declarations
+  :load FILE     run a program module here: its imports, declarations and body
+  :trace FILE    write the trace CSV of the following motions to FILE; :trace alone stops
+  :plot PNG      draw the motions of this session (since :reset) into PNG
+  :quit          end the session (as does end of input, Ctrl-D)
+
+Ctrl-C stops a running motion safely (the arm holds and comes to rest) and gives the
+prompt back; at the prompt it drops the line being typed."""
+
+
+class Session(ReplSession):
+    """A ReplSession whose robot records a trace (for :trace and :plot) and can be
+    interrupted, and which can run a whole program module (:load)."""
+
+    def __init__(self, out: TextIO, err: TextIO, stdin: TextIO | None, options: RunOptions):
+        super().__init__(out, err, stdin, options)
+        self.trace_copy: str | None = None  # :trace FILE while it is on
+        make = self.ctx.make_robot
+        assert make is not None
+        self.ctx.make_robot = lambda: self.started(make())
+
+    @property
+    def robot(self) -> Any:
+        return self.ctx.robot_instance
+
+    def started(self, robot: Any) -> Any:
+        """The robot was made (on the first robot call): start the :trace copy if one waits."""
+        if self.trace_copy is not None and robot.trace is not None:
+            robot.trace.copy_to(self.trace_copy)
+        return robot
+
+    def in_motion(self) -> bool:
+        robot = self.robot
+        return robot is not None and robot.motion.name != "Idle"
+
+    def feed(self, text: str, filename: str = "<repl>") -> int:
+        from april_lang.parser import parse_repl
+
+        self.count += 1
+        try:
+            items = parse_repl(text)
+        except CompileErrors as e:
+            return self.report(filename, text, e)
+        return self.run_items(items, text, filename)
+
+    def load(self, path: str) -> int:
+        """Run a program module in the session: its imports, its declarations, its body."""
+        from april_lang.parser import parse_module
+
+        try:
+            with open(path, encoding="utf-8") as f:
+                source = f.read()
+        except (OSError, UnicodeDecodeError) as e:
+            self.err.write(f"april: {path}: cannot read: {e.strerror if isinstance(e, OSError) else e}\n")
+            return EXIT_USAGE
+        self.count += 1
+        try:
+            module = parse_module(source, path)
+        except CompileErrors as e:
+            return self.report(path, source, e)
+        items: list[Any] = [*module.imports, *module.decls, *(module.body or [])]
+        return self.run_items(items, source, path)
+
+    def run_items(self, items: list[Any], text: str, filename: str) -> int:
+        """Check, compile and run one input's items (ReplSession.feed after its parse, with the
+        file name that errors are reported under)."""
+        from april_lang.vm import InternalError, Machine, run_guarded
+
+        name = f"<input {self.count}>"
+        chk = self.checker
+        chk.errors = []
+        stmts = [i for i in items if isinstance(i, A.Stmt)]
+        for imp in (i for i in items if isinstance(i, A.Import)):
+            chk.import_(imp)
+        chk.declarations([i for i in items if isinstance(i, A.Decl)])
+        chk.statements(stmts)
+        if chk.errors:
+            return self.report(filename, text, CompileErrors(chk.errors))
+        self.prog.modules.update(self.info.natives)
+        self.compiler.add_procs(self.info.procs[self.nprocs :])
+        self.nprocs = len(self.info.procs)
+        self.prog.source = text
+        index = self.compiler.add_body(stmts, name)
+        if self.machine is None:
+            self.machine = Machine(self.prog, self.ctx)
+        else:
+            self.machine.sync()
+        try:
+            run_guarded(self.machine.namespace[f"P{index}"], name, tick=self.out.flush)
+        except InternalError as e:
+            return self.runtime_error(filename, text, e.error)
+        except AprilRuntimeError as e:
+            return self.runtime_error(filename, text, e)
+        finally:
+            self.out.flush()
+        return EXIT_OK
+
+    def report(self, filename: str, text: str, e: CompileErrors) -> int:
+        self.out.flush()
+        for d in e.diagnostics:
+            self.err.write(format_compile_error(filename, text, d))
+        return EXIT_COMPILE
+
+    def runtime_error(self, filename: str, text: str, e: AprilRuntimeError) -> int:
+        self.out.flush()
+        self.err.write(format_runtime_error(filename, text, e))
+        return e.exit_status
+
+    def close(self) -> None:
+        """Stop tracing, close the trace and shut the simulator down."""
+        robot = self.robot
+        if robot is not None:
+            self.ctx.robot_instance = None
+            robot.close()
+
+
+def is_complete(text: str) -> bool:
+    """An input is complete when it parses, or fails for a reason more lines cannot mend."""
+    from april_lang.parser import parse_repl
+
+    try:
+        parse_repl(text)
+    except CompileErrors as e:
+        return not e.incomplete
+    return True
+
+
+class Repl:
+    """The read-eval loop: prompts, continuation lines, the ':' commands, Ctrl-C."""
+
+    def __init__(self, stdin: TextIO, out: TextIO, err: TextIO):
+        self.stdin, self.out, self.err = stdin, out, err
+        self.interactive = stdin is sys.stdin and _isatty(stdin) and _isatty(sys.stdout)
+        self.trace_dir = tempfile.TemporaryDirectory(prefix="april-repl-")
+        self.session = self.new_session()
+        self.readline: Any = None
+
+    def new_session(self) -> Session:
+        # The robot always records a trace (into a scratch file) so that :plot has something to draw.
+        trace = os.path.join(self.trace_dir.name, "session.csv")
+        return Session(self.out, self.err, self.stdin, RunOptions(trace=trace))
+
+    # ------------------------------------------------------------ the loop
+
+    def run(self) -> int:
+        handling = _main_thread()  # only the main thread may set a signal handler
+        previous = signal.signal(signal.SIGINT, self.on_sigint) if handling else None
+        try:
+            if self.interactive:
+                self.start_readline()
+                self.out.write(BANNER + "\n")
+            self.loop()
+        finally:
+            if handling:
+                signal.signal(signal.SIGINT, previous)
+            self.session.close()
+            self.save_history()
+            self.trace_dir.cleanup()
+        return EXIT_OK
+
+    def loop(self) -> None:
+        buffer: list[str] = []
+        while True:
+            try:
+                line = self.read_line(MORE if buffer else PROMPT)
+            except KeyboardInterrupt:
+                buffer = []
+                self.out.write("\n")
+                continue
+            if line is None:  # end of input
+                if buffer:
+                    self.feed("".join(buffer))
+                return
+            if not buffer and line.strip().startswith(":"):
+                if not self.command(line.strip()):
+                    return
+                continue
+            buffer.append(line if line.endswith("\n") else line + "\n")
+            text = "".join(buffer)
+            if not text.strip():
+                buffer = []
+                continue
+            if not is_complete(text):
+                continue
+            buffer = []
+            self.feed(text)
+
+    def feed(self, text: str) -> None:
+        try:
+            self.session.feed(text)
+        except KeyboardInterrupt:  # a Ctrl-C that landed between the VM and the prompt
+            self.err.write("interrupted\n")
+        finally:
+            self.clear_interrupt()
+
+    def read_line(self, prompt: str) -> str | None:
+        if self.interactive:
+            try:
+                return input(prompt) + "\n"
+            except EOFError:
+                self.out.write("\n")
+                return None
+        line = self.stdin.readline()
+        return line if line else None
+
+    def on_sigint(self, _signum: int, _frame: Any) -> None:
+        """During a motion: ask the runtime to stop the arm at its next control period.
+        Elsewhere (at the prompt, in a computation, or a second Ctrl-C): KeyboardInterrupt."""
+        session = self.session
+        if session.in_motion() and not session.robot.interrupt.is_set():
+            session.robot.interrupt.set()
+            return
+        raise KeyboardInterrupt
+
+    def clear_interrupt(self) -> None:
+        robot = self.session.robot
+        if robot is not None:
+            robot.interrupt.clear()
+
+    # ------------------------------------------------------------ the ':' commands
+
+    def command(self, line: str) -> bool:
+        """Run one ':' command; False ends the session."""
+        name, _, arg = line[1:].partition(" ")
+        arg = arg.strip()
+        if name in ("quit", "q", "exit"):
+            return False
+        if name in ("help", "h", "?"):
+            self.out.write(HELP + "\n")
+        elif name == "reset":
+            self.session.close()
+            self.session = self.new_session()
+            self.say("fresh cell, no declarations")
+        elif name == "load" and arg:
+            self.session.load(arg)
+            self.clear_interrupt()
+        elif name == "trace":
+            self.trace(arg)
+        elif name == "plot" and arg:
+            self.plot(arg)
+        else:
+            self.err.write(f"april: unknown command '{line}' (:help lists the commands)\n")
+        self.out.flush()
+        return True
+
+    def trace(self, path: str) -> None:
+        session = self.session
+        robot = session.robot
+        if robot is not None and robot.trace is not None:
+            if path:
+                try:
+                    robot.trace.copy_to(path)
+                except OSError as e:
+                    self.err.write(f"april: {path}: cannot write: {e.strerror}\n")
+                    return
+            else:
+                robot.trace.stop_copy()
+        elif path:  # the robot starts on the first robot call; check now that the file can be written
+            try:
+                open(path, "w").close()
+            except OSError as e:
+                self.err.write(f"april: {path}: cannot write: {e.strerror}\n")
+                return
+        session.trace_copy = path or None
+        self.say(f"tracing the following motions to {path}" if path else "trace stopped")
+
+    def plot(self, path: str) -> None:
+        from april_lang.runtime.errors import RuntimeFault
+        from april_lang.runtime.plot import plot_trace
+
+        robot = self.session.robot
+        if robot is None or robot.trace is None:
+            self.err.write("april: nothing to plot yet: no motion has run in this session\n")
+            return
+        robot.trace.flush()
+        try:
+            plot_trace(robot.trace.path, path)
+        except RuntimeFault as e:
+            self.err.write(f"april: {e.message}\n")
+        except OSError as e:
+            self.err.write(f"april: {path}: cannot write: {e.strerror}\n")
+        else:
+            self.say(f"plot written to {path}")
+
+    def say(self, text: str) -> None:
+        """A confirmation, shown at a terminal only (scripted sessions print only the program's output)."""
+        if self.interactive:
+            self.out.write(text + "\n")
+
+    # ------------------------------------------------------------ line editing and history
+
+    def start_readline(self) -> None:
+        try:
+            import readline
+        except ImportError:  # no line editing: input() still works
+            return
+        self.readline = readline
+        try:
+            readline.read_history_file(os.path.expanduser(HISTORY_FILE))
+        except OSError:
+            pass
+        readline.set_history_length(HISTORY_LENGTH)
+
+    def save_history(self) -> None:
+        if self.readline is None:
+            return
+        try:
+            self.readline.write_history_file(os.path.expanduser(HISTORY_FILE))
+        except OSError:
+            pass
+
+
+def _isatty(stream: Any) -> bool:
+    try:
+        return bool(stream.isatty())
+    except (AttributeError, ValueError, io.UnsupportedOperation):
+        return False
+
+
+def _main_thread() -> bool:
+    import threading
+
+    return threading.current_thread() is threading.main_thread()
+
+
+def run_repl(stdin: TextIO, out: TextIO, err: TextIO) -> int:
+    return Repl(stdin, out, err).run()

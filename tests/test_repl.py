@@ -1,0 +1,284 @@
+"""The REPL (april_lang/repl.py) driven as a user drives it: through a pipe and through a
+pseudo-terminal (Ctrl-C as the byte 0x03, which the terminal turns into SIGINT)."""
+
+from __future__ import annotations
+
+import os
+import pty
+import select
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from april_lang.repl import is_complete
+
+ROOT = Path(__file__).resolve().parent.parent
+IMPORTS = (
+    "FROM InOut IMPORT WriteString, WriteInt, WriteLn;\n"
+    "FROM Frames IMPORT FRAME, WriteFrame, Shift, Null, Distance, PosZ;\n"
+    "FROM Robot IMPORT Here, Delay, MoveS, Speed, CompMove, ForceSensor, ForceDef, Reached, AXIS;\n"
+)
+
+
+def repl_pipe(script: str, tmp_path: Path, timeout: float = 120) -> subprocess.CompletedProcess[str]:
+    env = dict(os.environ, HOME=str(tmp_path))
+    return subprocess.run(
+        [sys.executable, "-m", "april_lang", "repl"],
+        input=script,
+        capture_output=True,
+        text=True,
+        cwd=ROOT,
+        env=env,
+        timeout=timeout,
+    )
+
+
+# ---------------------------------------------------------------- when an input is complete
+
+
+def test_an_input_is_complete_when_it_parses() -> None:
+    assert is_complete("x := 1;\n")
+    assert is_complete("WriteLn\n")  # a statement needs no ';' at the end of an input
+    assert not is_complete("IF x > 1 THEN\n")
+    assert not is_complete("PROCEDURE P;\nBEGIN\n")
+    assert not is_complete("WHILE i < 3 DO i := i + 1;\n")
+    assert not is_complete("(* a comment that goes on\n")
+    assert is_complete("IF x > 1 THEN y := 2 END;\n")
+    assert is_complete("x := := 1;\n")  # an error more lines cannot mend: report it now
+
+
+# ---------------------------------------------------------------- a scripted session (a pipe)
+
+
+def test_declarations_and_the_cell_persist_across_inputs(tmp_path: Path) -> None:
+    script = (
+        IMPORTS
+        + "VAR start: FRAME; n: INTEGER;\n"
+        + "PROCEDURE Twice(x: INTEGER): INTEGER;\n"
+        + "BEGIN\n"
+        + "  RETURN 2 * x\n"
+        + "END Twice;\n"
+        + "n := Twice(21);\n"
+        + "WriteInt(n, 1); WriteLn;\n"
+        + "start := Here();\n"
+        + "MoveS(Shift(start, 0.0, 0.0, -40.0));\n"
+        + "WriteInt(TRUNC(Distance(start, Here()) + 0.5), 1); WriteLn;\n"
+        + "IF n > 40 THEN\n"
+        + "  WriteString('big')\n"
+        + "ELSE\n"
+        + "  WriteString('small')\n"
+        + "END;\n"
+        + "WriteLn;\n"
+    )
+    run = repl_pipe(script, tmp_path)
+    assert run.returncode == 0, run.stderr
+    assert run.stdout == "42\n40\nbig\n"
+    assert run.stderr == ""
+
+
+def test_an_error_does_not_end_the_session(tmp_path: Path) -> None:
+    script = (
+        IMPORTS
+        + "VAR n: INTEGER;\n"
+        + "n := undeclared + 1;\n"  # compile error
+        + "n := 0; n := 10 DIV n;\n"  # runtime error
+        + "n := := 2;\n"  # syntax error
+        + "WriteString('still here'); WriteLn;\n"
+    )
+    run = repl_pipe(script, tmp_path)
+    assert run.returncode == 0
+    assert run.stdout == "still here\n"
+    assert "<repl>:1:6: error: undeclared identifier undeclared" in run.stderr
+    assert "<repl>:1:14: runtime error: division by zero" in run.stderr
+    assert "  n := 0; n := 10 DIV n;\n" in run.stderr and "^" in run.stderr
+    assert "Traceback" not in run.stderr
+
+
+def test_end_of_input_ends_the_session_without_a_traceback(tmp_path: Path) -> None:
+    empty = repl_pipe("", tmp_path)
+    assert (empty.returncode, empty.stdout, empty.stderr) == (0, "", "")
+    unfinished = repl_pipe(IMPORTS + "IF TRUE THEN\n  WriteString('x')\n", tmp_path)
+    assert unfinished.returncode == 0
+    assert "error" in unfinished.stderr and "Traceback" not in unfinished.stderr
+
+
+def test_commands_load_trace_plot_reset(tmp_path: Path) -> None:
+    trace, png = tmp_path / "t.csv", tmp_path / "p.png"
+    script = (
+        IMPORTS
+        + ":load programs/hello.april\n"
+        + f":trace {trace}\n"
+        + "Delay(0.5);\n"
+        + ":trace\n"
+        + "Delay(0.5);\n"
+        + f":plot {png}\n"
+        + "VAR keep: INTEGER;\n"
+        + ":reset\n"
+        + "keep := 1;\n"  # forgotten by :reset
+        + "FROM Frames IMPORT WriteFrame; FROM Robot IMPORT Here;\n"
+        + "WriteFrame(Here());\n"
+        + ":nonsense\n"
+        + ":quit\n"
+        + "WriteString('not run');\n"
+    )
+    run = repl_pipe(script, tmp_path)
+    assert run.returncode == 0, run.stderr
+    hello = (ROOT / "programs/hello.expected").read_text()
+    assert run.stdout.startswith(hello)
+    assert run.stdout[len(hello) :] == "20.30 -150.05 1535.40 0.00 0.00 0.00"  # READY again
+    assert "undeclared identifier keep" in run.stderr
+    assert "unknown command ':nonsense'" in run.stderr
+    rows = trace.read_text().splitlines()
+    assert rows[0].startswith("t,x,y,z,rx,ry,rz,fx,fy,fz,mx,my,mz,d_RF")
+    assert len(rows) - 1 == round(0.5 / 0.028)  # only the Delay between :trace FILE and :trace
+    assert {r.split(",")[rows[0].split(",").index("motion")] for r in rows[1:]} == {"Delay"}
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_a_scripted_session_is_deterministic(tmp_path: Path) -> None:
+    script = IMPORTS + "MoveS(Shift(Here(), 10.0, 0.0, -20.0)); WriteFrame(Here()); WriteLn;\n"
+    first, second = repl_pipe(script, tmp_path), repl_pipe(script, tmp_path)
+    assert first.returncode == 0, first.stderr
+    assert first.stdout == second.stdout != ""
+
+
+# ---------------------------------------------------------------- at a terminal (a pty)
+
+
+class Terminal:
+    """`april repl` on a pseudo-terminal, as its controlling terminal."""
+
+    def __init__(self, home: Path):
+        pid, fd = pty.fork()
+        if pid == 0:  # the child: the REPL
+            os.chdir(ROOT)
+            env = dict(os.environ, HOME=str(home), TERM="dumb")
+            os.execve(sys.executable, [sys.executable, "-m", "april_lang"], env)
+        self.pid, self.fd = pid, fd
+        self.seen = ""
+
+    def read_until(self, marker: str, timeout: float = 60) -> str:
+        """Everything read up to and including marker (which is consumed)."""
+        deadline = time.monotonic() + timeout
+        while marker not in self.seen:
+            left = deadline - time.monotonic()
+            ready, _, _ = select.select([self.fd], [], [], max(left, 0))
+            if not ready:
+                raise AssertionError(f"no {marker!r} within {timeout} s; the terminal shows:\n{self.seen}")
+            try:
+                chunk = os.read(self.fd, 4096)
+            except OSError:  # EIO: the child closed the terminal
+                chunk = b""
+            if not chunk:
+                raise AssertionError(f"the REPL ended before {marker!r}:\n{self.seen}")
+            self.seen += chunk.decode(errors="replace").replace("\r\n", "\n")
+        head, _, self.seen = self.seen.partition(marker)
+        return head + marker
+
+    def send(self, text: str) -> None:
+        os.write(self.fd, text.encode())
+
+    def command(self, line: str) -> str:
+        """Type one line and return what the REPL printed up to its next prompt."""
+        self.send(line + "\n")
+        return self.read_until("april> ")
+
+    def wait(self, timeout: float = 30) -> int:
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            pid, status = os.waitpid(self.pid, os.WNOHANG)
+            if pid:
+                os.close(self.fd)
+                return os.waitstatus_to_exitcode(status)
+            try:
+                os.read(self.fd, 4096)  # keep the terminal drained
+            except OSError:
+                time.sleep(0.05)
+        self.kill()
+        raise AssertionError("the REPL did not end")
+
+    def kill(self) -> None:
+        try:
+            os.kill(self.pid, signal.SIGKILL)
+            os.waitpid(self.pid, 0)
+        except (ProcessLookupError, ChildProcessError):
+            pass
+
+
+@pytest.fixture(scope="module")
+def terminal(tmp_path_factory: pytest.TempPathFactory):
+    home = tmp_path_factory.mktemp("home")
+    term = Terminal(home)
+    term.home = home  # type: ignore[attr-defined]
+    try:
+        term.read_until("april> ")
+        for line in IMPORTS.splitlines():
+            term.command(line)
+        term.command("VAR p: FRAME;")
+        term.command("p := Here(); WriteFrame(p); WriteLn;")  # starts the cell
+        yield term
+    finally:
+        term.kill()
+
+
+def interrupt_motion(term: Terminal, motion: str) -> str:
+    """Start a motion that would run for minutes, press Ctrl-C once it runs; what was printed."""
+    term.send(f"WriteString('moving'); WriteLn; {motion}\n")
+    term.read_until("moving\n")
+    time.sleep(0.3)
+    term.send("\x03")
+    return term.read_until("april> ", timeout=30)
+
+
+def assert_still(term: Terminal) -> None:
+    out = term.command(
+        "p := Here(); Delay(1.0); IF Distance(p, Here()) < 0.05 THEN WriteString('still') END; WriteLn;"
+    )
+    assert "still\n" in out, out
+
+
+def test_ctrl_c_stops_a_delay_and_gives_the_prompt_back(terminal: Terminal) -> None:
+    out = interrupt_motion(terminal, "Delay(3000.0);")
+    assert "runtime error: interrupted" in out
+    assert_still(terminal)
+
+
+def test_ctrl_c_stops_a_compmove_safely(terminal: Terminal) -> None:
+    terminal.command("p := Here(); Speed(1.0);")
+    motion = (
+        "CompMove(ForceSensor, Null(), Shift(p, 0.0, 0.0, -250.0),"
+        " ForceDef(0.0, 0.0, 0.0, 0.0, 0.0, 0.0), Reached(Z));"
+    )
+    out = interrupt_motion(terminal, motion)
+    assert "runtime error: interrupted" in out
+    assert "Traceback" not in out
+    out = terminal.command("IF PosZ(Here()) > PosZ(p) - 200.0 THEN WriteString('stopped early') END;")
+    assert "stopped early" in out
+    assert_still(terminal)
+
+
+def test_ctrl_c_at_the_prompt_drops_the_unfinished_input(terminal: Terminal) -> None:
+    terminal.send("IF TRUE THEN\n")
+    terminal.read_until("...> ")
+    terminal.send("\x03")
+    terminal.read_until("april> ")
+    assert "after\n" in terminal.command("WriteString('after'); WriteLn;")
+
+
+def test_an_error_at_the_terminal_keeps_the_session(terminal: Terminal) -> None:
+    out = terminal.command("WriteInt(nothing, 1);")
+    assert "<repl>:1:10: error: undeclared identifier nothing" in out
+    assert "ok\n" in terminal.command("WriteString('ok'); WriteLn;")
+
+
+def test_quit_ends_with_status_0_and_keeps_the_history(terminal: Terminal) -> None:
+    terminal.send(":help\n")
+    assert ":reset" in terminal.read_until("april> ")
+    terminal.send(":quit\n")
+    assert terminal.wait() == 0
+    history = (terminal.home / ".april_history").read_text()  # type: ignore[attr-defined]
+    assert "WriteString('ok'); WriteLn;" in history
