@@ -264,6 +264,9 @@ def test_ctrl_c_stops_a_compmove_safely(terminal: Terminal) -> None:
 def test_ctrl_c_at_the_prompt_drops_the_unfinished_input(terminal: Terminal) -> None:
     terminal.send("IF TRUE THEN\n")
     terminal.read_until("...> ")
+    # CPython's readline misses a signal that comes between the prompt and its select():
+    # give it time to get there, as a user's key press would.
+    time.sleep(0.3)
     terminal.send("\x03")
     terminal.read_until("april> ")
     assert "after\n" in terminal.command("WriteString('after'); WriteLn;")

@@ -1,5 +1,5 @@
 MODULE card_int_mix;
-(* expect: compile "type|incompatible" xfail="APRIL types ORD, HIGH, TRUNC as a whole number compatible with INTEGER (checker.WHOLE); gm2 says CARDINAL" *)
+(* expect: compile "type|incompatible" *)
 FROM InOut IMPORT WriteInt, WriteLn;
 VAR i: INTEGER; c: CHAR;
 BEGIN

@@ -1,5 +1,5 @@
 MODULE const_overflow;
-(* expect: compile "overflow|range" xfail="APRIL bug: constant folding does not check the INTEGER range (Big + 1 prints 2147483648)" *)
+(* expect: compile "overflow|range" *)
 FROM InOut IMPORT WriteInt, WriteLn;
 CONST Big = MAX(INTEGER);
 BEGIN

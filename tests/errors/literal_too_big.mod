@@ -1,5 +1,5 @@
 MODULE literal_too_big;
-(* expect: compile "overflow|range|too large|big" xfail="APRIL bug: an integer literal beyond MAX(INTEGER) is assigned to an INTEGER without error" *)
+(* expect: compile "overflow|range|too large|big" *)
 VAR i: INTEGER;
 BEGIN
   i := 1;
