@@ -62,19 +62,25 @@ def jacobian(q: np.ndarray) -> np.ndarray:
     return j
 
 
-_EYE6 = np.eye(6)
 _INV_VELOCITY_LIMIT = 1.0 / P.VELOCITY_LIMIT
 
 
 def dls_joint_velocity(j: np.ndarray, twist: np.ndarray, damping: float = DLS_DAMPING) -> np.ndarray:
     """q̇ = Jᵀ·(J·Jᵀ + λ²·I)⁻¹·twist: exact away from singularities, bounded near them."""
-    return j.T @ np.linalg.solve(j @ j.T + (damping * damping) * _EYE6, twist)
+    a = j @ j.T
+    a.flat[::7] += damping * damping  # + λ²·I, on the diagonal in place (one numpy call, not two)
+    return j.T @ np.linalg.solve(a, twist)
 
 
 def scale_to_limits(qd: np.ndarray) -> np.ndarray:
     """Scale a joint velocity uniformly (keeping its direction) so no joint exceeds its limit."""
     worst = float((np.abs(qd) * _INV_VELOCITY_LIMIT).max())
     return qd / worst if worst > 1.0 else qd
+
+
+def _within_limits(q: np.ndarray) -> np.ndarray:
+    """q clipped to the joint limits (np.clip's own overhead is twice this, every tick)."""
+    return np.minimum(np.maximum(q, P.LOWER), P.UPPER)
 
 
 def pose_error(current: np.ndarray, target: np.ndarray) -> np.ndarray:
@@ -150,7 +156,7 @@ class JointServo:
         the set-point on toward a joint goal or along the last commanded velocity."""
         if self.twist is not None:
             qd = scale_to_limits(dls_joint_velocity(self._jacobian_at_target(), self.twist))
-            self.target = np.clip(self.target + qd * self.tick, P.LOWER, P.UPPER)
+            self.target = _within_limits(self.target + qd * self.tick)
             self.target_velocity = qd
             self._send()
         elif self.moving:
@@ -160,7 +166,7 @@ class JointServo:
             if self.extrapolating == 0:
                 self.target_velocity = np.zeros(6)
             else:
-                self.target = np.clip(self.target + self.target_velocity * self.tick, P.LOWER, P.UPPER)
+                self.target = _within_limits(self.target + self.target_velocity * self.tick)
             self._send()
 
     def _approach_goal(self) -> None:

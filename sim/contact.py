@@ -17,6 +17,7 @@ Spheres add up: a peg in a hole touching two walls gets two forces.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -69,6 +70,7 @@ class Obstacles:
     def __init__(self, boxes: list[Box]) -> None:
         self.boxes = boxes
         self.rotations = np.array([b.pose[:3, :3] for b in boxes])  # (B, 3, 3)
+        self.rotation_rows = [r.tolist() for r in self.rotations]  # the same, as plain floats
         self.origins = np.array([b.pose[:3, 3] for b in boxes])  # (B, 3)
         self.half = np.array([b.half_extents for b in boxes])  # (B, 3)
         # local = world · M − T for all boxes at once: M (3, 3B) holds the rotations side by side
@@ -89,20 +91,20 @@ class Obstacles:
 
     def near(self, point: np.ndarray, radius: float) -> np.ndarray:
         """Indices of the boxes whose bounds come within `radius` of `point`."""
-        return np.flatnonzero(
-            np.all(self.lo - radius <= point, axis=1) & np.all(self.hi + radius >= point, axis=1)
-        )
+        gap = np.maximum(self.lo - point, point - self.hi)  # per axis, > 0 outside the bounds
+        return (gap.max(axis=1) <= radius).nonzero()[0]
 
 
 def sphere_depths(
     centers: np.ndarray,
     radii: np.ndarray,
     obstacles: Obstacles,
-    previous: dict[int, np.ndarray] | None = None,
-) -> list[tuple[int, float, np.ndarray, np.ndarray]]:
+    previous: dict[int, list[float]] | None = None,
+) -> list[tuple[int, float, list[float], list[float]]]:
     """The spheres that sink into the union of the boxes, as (sphere index, depth, outward
-    unit normal (world), nearest point of the surface (world)). The test runs on all
-    spheres and boxes at once; the few spheres that touch are then handled one by one.
+    unit normal (world), nearest point of the surface (world)), vectors as plain floats.
+    The test runs on all spheres and boxes at once; the few spheres that touch are then
+    handled one by one.
     `previous` holds the normals of the spheres that touched on the last tick: a sphere
     whose centre has sunk inside a box keeps pushing out through the face it came in by
     (the nearest face of a thin box would, past half its thickness, be the far one)."""
@@ -110,15 +112,13 @@ def sphere_depths(
     q = np.abs(local) - obstacles.half
     q_out = np.maximum(q, 0.0)
     sdf = np.sqrt(np.einsum("sbi,sbi->sb", q_out, q_out)) + np.minimum(q.max(axis=2), 0.0)
-    depth = radii - sdf.min(axis=1)  # in the union of the boxes: from the nearest one
-    hits = np.flatnonzero(depth > 0.0).tolist()
+    depth = (radii - sdf.min(axis=1)).tolist()  # in the union of the boxes: from the nearest one
+    hits = [i for i, d in enumerate(depth) if d > 0.0]  # (on a handful of spheres, cheaper than numpy)
     if not hits:
         return []
-    best = sdf.argmin(axis=1)
+    best = sdf.argmin(axis=1).tolist()
     previous = previous or {}
-    return [
-        _touch(i, int(best[i]), float(radii[i]), local, obstacles, centers, previous.get(i)) for i in hits
-    ]
+    return [_touch(i, best[i], float(radii[i]), local, obstacles, centers, previous.get(i)) for i in hits]
 
 
 def _touch(
@@ -128,7 +128,7 @@ def _touch(
     local: np.ndarray,
     obstacles: Obstacles,
     centers: np.ndarray,
-    previous: np.ndarray | None,
+    previous: list[float] | None,
 ):
     """One touching sphere against box b: the outward normal toward its centre from the
     nearest surface point if the centre is outside; else out of the face whose normal is
@@ -138,7 +138,7 @@ def _touch(
     q = [abs(x) - h for x, h in zip(l, half, strict=True)]
     q_out = [max(x, 0.0) for x in q]
     outside = math.sqrt(q_out[0] ** 2 + q_out[1] ** 2 + q_out[2] ** 2)
-    rotation = obstacles.rotations[b]
+    rows = obstacles.rotation_rows[b]
     if outside > 1e-12:
         n_local = [math.copysign(x / outside, y) for x, y in zip(q_out, l, strict=True)]
         sdf = outside
@@ -147,19 +147,21 @@ def _touch(
             k = max(range(3), key=q.__getitem__)
             sign = 1.0 if l[k] >= 0.0 else -1.0
         else:
-            p = (rotation.T @ previous).tolist()
+            p = [sum(r[axis] * v for r, v in zip(rows, previous, strict=True)) for axis in range(3)]  # Rᵀ·n
             k = max(range(3), key=lambda axis: abs(p[axis]))
             sign = 1.0 if p[k] >= 0.0 else -1.0
         n_local = [0.0, 0.0, 0.0]
         n_local[k] = sign
         sdf = sign * l[k] - half[k]  # minus the distance in to that face
-    normal = rotation @ n_local
-    return i, radius - sdf, normal, centers[i] - sdf * normal
+    normal = [r[0] * n_local[0] + r[1] * n_local[1] + r[2] * n_local[2] for r in rows]  # R·n
+    point = [c - sdf * n for c, n in zip(centers[i].tolist(), normal, strict=True)]
+    return i, radius - sdf, normal, point
 
 
 def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a × b for 3-vectors (np.cross costs ten times more on vectors this short)."""
-    return np.array([a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]])
+    """a × b for 3-vectors (np.cross costs ten times more on vectors this short; and
+    indexing numpy arrays element by element costs more than the arithmetic: plain floats)."""
+    return np.array(cross3(np.asarray(a).tolist(), np.asarray(b).tolist()))
 
 
 class ContactElement:
@@ -169,7 +171,7 @@ class ContactElement:
         self.obstacles = obstacles
         self._near: Obstacles | None = None
         self._countdown = 0
-        self._normals: dict[int, np.ndarray] = {}  # of the spheres that touched last tick
+        self._normals: dict[int, list[float]] = {}  # of the spheres that touched last tick
         self.set_spheres(spheres)
 
     def set_spheres(self, spheres: Spheres) -> None:
@@ -193,15 +195,16 @@ class ContactElement:
         self,
         position: np.ndarray,
         rotation: np.ndarray,
-        com: np.ndarray,
-        velocity: np.ndarray,
-        omega: np.ndarray,
+        com: Sequence[float],
+        velocity: Sequence[float],
+        omega: Sequence[float],
     ) -> ContactResult | None:
         """The contact wrench on the tool, or None when nothing touches. Call may_touch
         first, once per tick.
 
         position, rotation: the tool link frame in the world; com, velocity, omega: a point
-        of the link and its velocity, and the link's angular velocity (world)."""
+        of the link and its velocity, and the link's angular velocity (world), as plain
+        floats (pybullet's tuples)."""
         if self._near is None:
             self._normals = {}
             return None
@@ -211,25 +214,25 @@ class ContactElement:
         if not touches:
             return None
         force, torque = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
-        o, c, v0, w = position.tolist(), com.tolist(), velocity.tolist(), omega.tolist()
-        for _, depth, normal, point in touches:
-            n, p = normal.tolist(), point.tolist()
+        o, c, v0, w = position.tolist(), com, velocity, omega
+        for _, depth, n, p in touches:
             r = [p[0] - c[0], p[1] - c[1], p[2] - c[2]]
-            v = [a + b for a, b in zip(v0, _cross3(w, r), strict=True)]  # velocity of the touching point
+            v = [a + b for a, b in zip(v0, cross3(w, r), strict=True)]  # velocity of the touching point
             vn = v[0] * n[0] + v[1] * n[1] + v[2] * n[2]
             f_normal = max(CONTACT_STIFFNESS * depth - CONTACT_DAMPING * vn, 0.0)
             v_t = [v[k] - vn * n[k] for k in range(3)]
             speed = math.sqrt(v_t[0] ** 2 + v_t[1] ** 2 + v_t[2] ** 2 + FRICTION_SMOOTHING**2)
             friction = FRICTION_MU * f_normal / speed
             f = [f_normal * n[k] - friction * v_t[k] for k in range(3)]
-            t = _cross3([p[0] - o[0], p[1] - o[1], p[2] - o[2]], f)
+            t = cross3([p[0] - o[0], p[1] - o[1], p[2] - o[2]], f)
             for k in range(3):
                 force[k] += f[k]
                 torque[k] += t[k]
         return ContactResult(np.array(force), np.array(torque), position.copy(), len(touches))
 
 
-def _cross3(a: list[float], b: list[float]) -> list[float]:
+def cross3(a: list[float], b: list[float]) -> list[float]:
+    """a × b for 3-vectors as plain floats (lists or tuples)."""
     return [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
 
 

@@ -29,6 +29,7 @@ from sim.contact import (
     Obstacles,
     Spheres,
     cross,
+    cross3,
     finger_spheres,
     join,
     peg_spheres,
@@ -42,6 +43,9 @@ from sim.sensors.ultrasound import Ultrasound
 TOOL_NAMES = ("peg", "sharp_peg", "none")
 _TOOL_Z = P.FINGER_TIP  # the tool link's frame is ToolRef: z = FINGER_TIP on the flange axis
 _SENSOR_IN_TOOL = np.array([0.0, 0.0, P.SENSOR_Z - P.FINGER_TIP])
+_BOTTOM_ROW = (0.0, 0.0, 0.0, 1.0)
+_STILL = (0.0, 0.0, 0.0)
+_GRAVITY = tuple(GRAVITY.tolist())
 _IR_STACK = np.array([P.IR_FRAMES[name] for name in IR_NAMES])  # (6, 4, 4), relative to the flange
 _GUI_REFRESH_TICKS = 20  # in GUI mode, the tool's picture follows the gripper this often
 ACCEL_WINDOW = 8  # ticks over which the load's acceleration is estimated
@@ -115,15 +119,18 @@ class SimCell:
         self._ft = ForceTorqueSensor(force_rng)
         self._ir = InfraredArray(ir_rng)
         self._us = Ultrasound(us_rng)
+        self._ir_rays = self._ir.mount(_IR_STACK)  # the beams on the flange, cast from its pose
+        self._us_rays = self._us.mount(P.ULTRASOUND_FRAME)
 
         self._tools = _tool_infos()
         self._tool = self._tools["peg"]
         self._contact = ContactElement(Obstacles(self.cell.boxes), _tool_spheres("peg"))
         self._last_contact: ContactResult | None = None
         self._state = self._tool_state()  # fetched after every step: the pose the next tick starts from
-        self._velocities = np.zeros((ACCEL_WINDOW + 1, 3))  # the tool link's last velocities, a ring
+        self._velocities = [_STILL] * (ACCEL_WINDOW + 1)  # the tool link's last velocities, a ring
         self._tool_visual = -1
         self._ticks = 0
+        self._tool_pose, self._pose_tick = np.eye(4), -1
         self._flange, self._flange_tick = np.eye(4), -1
         self.equip("peg")
 
@@ -174,10 +181,29 @@ class SimCell:
     def _contact_wrench(self, state: tuple) -> ContactResult | None:
         if not self._contact.may_touch(state[4]):  # the cheap test first: most ticks end here
             return None
-        rotation = np.array(pb.getMatrixFromQuaternion(state[5])).reshape(3, 3)
-        return self._contact.wrench(
-            np.array(state[4]), rotation, np.array(state[0]), np.array(state[6]), np.array(state[7])
-        )
+        pose = self._tick_pose()
+        return self._contact.wrench(pose[:3, 3], pose[:3, :3], state[0], state[6], state[7])
+
+    def _tick_pose(self) -> np.ndarray:
+        """The tool link's frame (world) this tick, from the state fetched after the step;
+        made once per tick, however many sensors ask."""
+        if self._pose_tick != self._ticks:
+            self._tool_pose, self._pose_tick = _pose(self._state[4], self._state[5]), self._ticks
+        return self._tool_pose
+
+    def _flange_now(self) -> np.ndarray:
+        """The flange's frame (world) this tick, once per tick, however many sensors ask.
+        Asked of pybullet rather than derived from the tool link's frame (FINGER_TIP back
+        along its +Z): the two differ by ~1e-8 m, and a long closed-loop run (a contour
+        following) amplifies even that into a different trajectory; this keeps it the same."""
+        if self._flange_tick != self._ticks:
+            # no forward kinematics asked: fetching the tool link's state (after every step and
+            # reset) has just computed every link's frame, and pybullet keeps them
+            state = pb.getLinkState(
+                self.arm, self.flange_link, computeForwardKinematics=0, physicsClientId=self.client
+            )
+            self._flange, self._flange_tick = _pose(state[4], state[5]), self._ticks
+        return self._flange
 
     # ---------------------------------------------------------- arm state
     def joint_positions(self) -> np.ndarray:
@@ -195,12 +221,7 @@ class SimCell:
         return P.VELOCITY_LIMIT.copy()
 
     def flange_pose(self) -> np.ndarray:
-        if self._flange_tick != self._ticks:  # once per tick, however many sensors ask
-            state = pb.getLinkState(
-                self.arm, self.flange_link, computeForwardKinematics=1, physicsClientId=self.client
-            )
-            self._flange, self._flange_tick = _pose(state[4], state[5]), self._ticks
-        return self._flange.copy()
+        return self._flange_now().copy()
 
     def jacobian(self) -> np.ndarray:
         return jacobian(self.joint_positions())
@@ -223,9 +244,9 @@ class SimCell:
         self.servo.target = np.array(q, dtype=float)
         self.servo.command(q)
         self._state = self._tool_state()
-        self._velocities[:] = 0.0
+        self._velocities = [_STILL] * (ACCEL_WINDOW + 1)
         self._last_contact = None
-        self._flange_tick = -1
+        self._pose_tick = self._flange_tick = -1
 
     # ---------------------------------------------------------- tools
     def tools(self) -> dict[str, ToolInfo]:
@@ -235,6 +256,7 @@ class SimCell:
         if name not in self._tools:
             raise ValueError(f"unknown tool {name!r}; the changer holds {', '.join(TOOL_NAMES)}")
         self._tool = self._tools[name]
+        self._tool_com = self._tool.com.tolist()
         mass = self._tool.mass - P.GRIPPER_LOAD_MASS
         pb.changeDynamics(self.arm, self.tool_link, mass=max(mass, 1e-4), physicsClientId=self.client)
         self._contact.set_spheres(_tool_spheres(name))
@@ -255,38 +277,44 @@ class SimCell:
         """The wrench the sensor applies to its load (gripper + tool), in the sensor frame,
         N and N·m about the sensor origin: the tool's push on the cell plus m·(a − g).
         Pressing along the sensor's +Z gives fz > 0; at rest it is −m·g (the load held up)."""
-        state = self._state
-        rotation = np.array(pb.getMatrixFromQuaternion(state[5])).reshape(3, 3)
-        origin = np.array(state[4]) + rotation @ _SENSOR_IN_TOOL
-        com = origin + rotation @ self._tool.com
-        accel = self._load_acceleration()
-        force = self._tool.mass * (accel - GRAVITY)
-        moment = cross(com - origin, force)
+        # The load's m·(a − g) at its centre of mass, worked in the sensor frame (Rᵀ·f; the
+        # moment of a force at the offset com about the origin is com × f in any frame), in
+        # plain floats: a read of the sensor is on the hot path and numpy's per-call cost
+        # dominates on three numbers. The sensor's axes are the tool link's.
+        m, (gx, gy, gz) = self._tool.mass, _GRAVITY
+        ax, ay, az = self._load_acceleration()
+        wx, wy, wz = m * (ax - gx), m * (ay - gy), m * (az - gz)
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = pb.getMatrixFromQuaternion(self._state[5])
+        force = [r0 * wx + r3 * wy + r6 * wz, r1 * wx + r4 * wy + r7 * wz, r2 * wx + r5 * wy + r8 * wz]
+        wrench = np.array(force + cross3(self._tool_com, force))
         contact = self._last_contact
         if contact is not None:
-            force = force - contact.force
-            moment = moment - contact.torque - cross(contact.origin - origin, contact.force)
-        return np.concatenate([rotation.T @ force, rotation.T @ moment])
+            pose = self._tick_pose()
+            rotation = pose[:3, :3]
+            origin = pose[:3, 3] + rotation @ _SENSOR_IN_TOOL
+            moment = contact.torque + cross(contact.origin - origin, contact.force)
+            wrench -= np.concatenate([contact.force @ rotation, moment @ rotation])
+        return wrench
 
-    def _load_acceleration(self) -> np.ndarray:
+    def _load_acceleration(self) -> tuple[float, float, float]:
         """Linear acceleration of the tool link's centre of mass, the mean over the last
         ACCEL_WINDOW ticks (a finite difference of pybullet's velocities, which jitter by
         a fraction of a mm/s from tick to tick; the load is rigid with the tool link, and
         the rotational part, ω̇ × r, is left out: it is small at the load's short lever)."""
         window = min(ACCEL_WINDOW, self._ticks)
         if window == 0:
-            return np.zeros(3)
+            return _STILL
         now, then = self._ticks % (ACCEL_WINDOW + 1), (self._ticks - window) % (ACCEL_WINDOW + 1)
-        return (self._velocities[now] - self._velocities[then]) / (window * self._tick)
+        (x, y, z), (x0, y0, z0), span = self._velocities[now], self._velocities[then], window * self._tick
+        return (x - x0) / span, (y - y0) / span, (z - z0) / span
 
     def read_force(self) -> np.ndarray:
         return self._ft.read(self.true_wrench())
 
-    def _ir_poses(self) -> np.ndarray:
-        return self.flange_pose() @ _IR_STACK
-
     def read_ir(self) -> np.ndarray:
-        return self._ir.sample(self.client, self._ir_poses(), self.cell.material_of)
+        rays, client, flange = self._ir_rays, self.client, self._flange_now()
+        hits = rays.cast(client, flange) if rays.may_meet(client, flange, self.arm) else rays.misses
+        return self._ir.sample_hits(hits, self.cell.material_of)
 
     def ir_calibration(self, material: str) -> tuple[np.ndarray, np.ndarray]:
         return self._ir.calibration(material)
@@ -298,7 +326,7 @@ class SimCell:
         return float(self._ir.max_range)
 
     def read_ultrasound(self) -> float | None:
-        return self._us.sample(self.client, self.flange_pose() @ P.ULTRASOUND_FRAME)
+        return self._us.sample_hits(self._us_rays.cast(self.client, self._flange_now()))
 
     # ---------------------------------------------------------- world model
     def objects(self) -> dict[str, np.ndarray]:
@@ -341,10 +369,11 @@ class SimCell:
 
 
 def _pose(position, quaternion) -> np.ndarray:
-    t = np.eye(4)
-    t[:3, :3] = np.array(pb.getMatrixFromQuaternion(quaternion)).reshape(3, 3)
-    t[:3, 3] = position
-    return t
+    """A 4×4 frame from pybullet's position and quaternion, written out in plain floats
+    (three times cheaper than filling np.eye(4), which matters on every sensor read)."""
+    r0, r1, r2, r3, r4, r5, r6, r7, r8 = pb.getMatrixFromQuaternion(quaternion)
+    x, y, z = position
+    return np.array([[r0, r1, r2, x], [r3, r4, r5, y], [r6, r7, r8, z], _BOTTOM_ROW])
 
 
 def _tool_visual_shape(client: int, name: str) -> int:

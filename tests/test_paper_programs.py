@@ -232,6 +232,30 @@ def test_golden_output_at_the_args_period(runs, name):
     assert header[: len(SPEC_COLUMNS)] == SPEC_COLUMNS
 
 
+TABLE_1 = {
+    "table1a": [
+        "ForceRef (PegTip);",
+        "Speed (10.0);",
+        "Fd:= ForceDef (0,0,fzd,0,0,0);",
+        "CompMove(ForceSensor,PegTip,Target,Fd,Reached(Y));",
+    ],
+    "table1b": [
+        "ProxDef (ToolRef);",
+        "Speed (10.0);",
+        "Dd:=DistanceDef (d,d,Und,Und,Und,Und);",
+        "CompMove (ProxSensor,ToolRef,Target,Dd,Reached(Y));",
+    ],
+}
+
+
+@pytest.mark.parametrize("name", sorted(TABLE_1))
+def test_table_1_is_in_the_program_as_printed(name):
+    """The paper's lines, consecutive and verbatim (the ';' after ForceDef put back)."""
+    lines = [s.strip() for s in (PROGRAMS / f"{name}.april").read_text().splitlines()]
+    first = lines.index(TABLE_1[name][0])
+    assert lines[first : first + 4] == TABLE_1[name]
+
+
 def test_the_misprint_of_table_1a_is_a_missing_semicolon():
     """As printed, Table 1(a) lacks the ';' after ForceDef(...): a compile error (exit 1), reported,
     as gm2 does, at the token where the ';' was due: the start of the CompMove line after it."""

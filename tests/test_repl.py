@@ -139,6 +139,25 @@ def test_commands_load_trace_plot_reset(tmp_path: Path) -> None:
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
+def test_load_runs_a_module_and_keeps_its_declarations(tmp_path: Path) -> None:
+    module = tmp_path / "lib.april"
+    module.write_text(
+        "MODULE Lib;\n  FROM InOut IMPORT WriteInt, WriteLn;\n  VAR calls: INTEGER;\n"
+        "  PROCEDURE Show(n: INTEGER);\n  BEGIN\n    INC(calls); WriteInt(n, 1); WriteLn\n  END Show;\n"
+        "BEGIN\n  calls := 0; Show(7)\nEND Lib.\n"
+    )
+    broken = tmp_path / "broken.april"
+    broken.write_text("MODULE Broken;\nBEGIN\n  x := 1\nEND Broken.\n")
+    script = (
+        f":load {module}\nShow(8); Show(calls);\n:load {broken}\n:load {tmp_path / 'none.april'}\nShow(9);\n"
+    )
+    run = repl_pipe(script, tmp_path)
+    assert run.returncode == 0
+    assert run.stdout == "7\n8\n2\n9\n"
+    assert f"{broken}:3:3: error: undeclared identifier x" in run.stderr  # errors name the file
+    assert "none.april: cannot read" in run.stderr
+
+
 def test_a_scripted_session_is_deterministic(tmp_path: Path) -> None:
     script = IMPORTS + "MoveS(Shift(Here(), 10.0, 0.0, -20.0)); WriteFrame(Here()); WriteLn;\n"
     first, second = repl_pipe(script, tmp_path), repl_pipe(script, tmp_path)

@@ -123,3 +123,38 @@ def test_example_prints_what_the_page_shows(example: Example, results) -> None:
     assert result.stdout == example.expected
     for png in re.findall(r"(?:--plot |:plot )(\S+)", example.typed):
         assert (where / png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def update_pages() -> None:
+    """Rewrite the output shown under each `$ april ...` command of the pages with what it prints
+    now (after a change of the simulator or of programs/): python tests/test_tutorial.py --update"""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        where = Path(tmp)
+        (where / "programs").symlink_to(ROOT / "programs")
+        (where / "bin").mkdir()
+        shim = where / "bin" / "april"
+        shim.write_text(f'#!/bin/sh\nexec "{sys.executable}" -m april_lang "$@"\n')
+        shim.chmod(0o755)
+        for page in PAGES:
+            for name, source in programs(page).items():
+                (where / name).write_text(source, encoding="utf-8")
+
+            def fresh(m: re.Match[str]) -> str:
+                if m.group(1) != "sh":
+                    return m.group(0)
+                body = ""
+                for chunk in re.split(r"^(?=\$ )", m.group(2), flags=re.M):
+                    if chunk.strip():
+                        command = chunk.partition("\n")[0]
+                        result = run(Example("", 0, "command", command[2:], ""), where)
+                        body += command + "\n" + result.stdout
+                return f"```sh\n{body}```"
+
+            path = ROOT / page
+            path.write_text(FENCE.sub(fresh, path.read_text(encoding="utf-8")), encoding="utf-8")
+
+
+if __name__ == "__main__" and sys.argv[1:] == ["--update"]:
+    update_pages()

@@ -115,6 +115,7 @@ class ForceTorqueSensor:
     def __init__(self, rng: np.random.Generator, *, noise: bool = True) -> None:
         self._rng = rng
         self._noise_volts = GAUGE_NOISE_COUNTS * ADC_LSB if noise else 0.0
+        self._noise_counts = self._noise_volts / ADC_LSB
         self.K = CALIBRATION_MATRIX
         self.rated = RATED
         self._counts_per_newton = SIGNAL_MATRIX / ADC_LSB  # W -> A/D counts, before rounding
@@ -133,10 +134,11 @@ class ForceTorqueSensor:
 
     def read(self, true_wrench: np.ndarray) -> np.ndarray:
         """One sample: the reading (6,) for the wrench acting now."""
-        noise = self._rng.standard_normal(6) * (self._noise_volts / ADC_LSB)
+        noise = self._rng.standard_normal(6) * self._noise_counts
         counts = np.rint(self._counts_per_newton @ true_wrench + noise)
-        self.saturated = bool(counts.max() > ADC_MAX or counts.min() < ADC_MIN)
+        channels = counts.tolist()  # (min and max of six plain floats: cheaper than numpy's)
+        self.saturated = max(channels) > ADC_MAX or min(channels) < ADC_MIN
         if self.saturated:
             counts = np.clip(counts, ADC_MIN, ADC_MAX)
         self._counts = counts
-        return np.clip(self._k_per_count @ counts, -RATED, RATED)
+        return np.minimum(np.maximum(self._k_per_count @ counts, -RATED), RATED)  # np.clip, cheaper

@@ -45,6 +45,7 @@ CALIBRATION_STEP = 0.00025  # m between the rungs of the calibration ladder
 # that starts within its 1 mm collision margin of a surface as a hit at the start, which
 # would flatten the curve below 1 mm; from inside a body, a ray does not hit that body.
 RAY_BACKSET = 0.002  # m
+FEW_RAYS = 8  # a bundle of at most this many rays is worked out in plain floats, not numpy
 
 MaterialOf = Callable[[int, int], str | None]
 
@@ -94,16 +95,85 @@ class RayCone:
 
     def cast(self, client_id: int, poses: np.ndarray) -> RayHits:
         """Cast from each pose (n, 4, 4) in the world."""
-        n, k = len(poses), len(self.directions)
-        world = (poses[:, :3, :] @ self._columns).transpose(0, 2, 1)  # (n, 3k, 3)
-        starts, ends = world[:, :k].reshape(n * k, 3), world[:, k : 2 * k].reshape(n * k, 3)
-        results = p.rayTestBatch(starts, ends, numThreads=1, physicsClientId=client_id)
+        return self.mount(np.asarray(poses, dtype=float).reshape(-1, 4, 4)).cast(client_id, _EYE4)
+
+    def mount(self, frames: np.ndarray) -> RayBundle:
+        """The cone at each of the fixed frames (n, 4, 4) of a carrier (the sensors on the
+        flange), ready to be cast from wherever the carrier is."""
+        frames = np.asarray(frames, dtype=float).reshape(-1, 4, 4)
+        n, k = len(frames), len(self.directions)
+        # (n, 4, [starts | ends | directions] × k) → (4, [starts of all | ends of all | directions of all])
+        columns = (frames @ self._columns).reshape(n, 4, 3, k).transpose(1, 2, 0, 3).reshape(4, 3, n * k)
+        columns[:, 2] *= -1.0  # directions reversed: cos θ is then (−direction) · normal as it stands
+        return RayBundle(columns.transpose(1, 2, 0), np.tile(self._cast_length, n), self.backset, (n, k))
+
+
+_EYE4 = np.eye(4)
+
+
+class RayBundle:
+    """A RayCone at fixed frames of a carrier (the six IR sensors on the flange), cast
+    with one rayTestBatch. Sampling is the hot path of the sensors, so everything that
+    does not move is done once: the rays, in the carrier's frame, are the rows of one
+    matrix, and one product with the carrier's pose takes all their starts, ends and
+    directions into the world."""
+
+    def __init__(self, rows: np.ndarray, length: np.ndarray, backset: float, shape: tuple[int, int]) -> None:
+        """rows (3, m, 4): homogeneous ray starts, ray ends and reversed directions in the
+        carrier's frame; length (m,) of each ray from its start, which is backset behind
+        its sensor's origin; shape: (sensors, rays per sensor)."""
+        self.count, self.shape = rows.shape[1], shape
+        self._rows = np.ascontiguousarray(rows.reshape(3 * self.count, 4))  # the product comes out C-ordered
+        self._length, self._backset = length, backset
+        self._lengths = length.tolist()
+        # what a cast whose rays met nothing reports: body −1, the distance of the ray's end, cos 0
+        nothing = (-1,) * self.count
+        self.misses = RayHits(nothing, nothing, (length - backset).reshape(shape), np.zeros(shape))
+        # the box (carrier's axes) around every ray, for may_meet()
+        points = rows[:2, :, :3].reshape(-1, 3)
+        low, high = points.min(axis=0), points.max(axis=0)
+        self._box_centre, self._box_half = (low + high) / 2, (high - low) / 2
+
+    def may_meet(self, client_id: int, carrier: np.ndarray, ignore: int = -1) -> bool:
+        """Could a ray meet anything with the carrier at `carrier`? False when no body but
+        `ignore` (the robot, which the rays pass through) has its bounds near the box
+        around the rays: then no ray can hit, as Bullet tests a ray only against bodies
+        whose bounds it crosses. A broad phase of a µs or two for the ~20 µs of casting
+        short rays in free space."""
+        rotation = carrier[:3, :3]
+        centre = rotation @ self._box_centre + carrier[:3, 3]
+        half = np.abs(rotation) @ self._box_half
+        low, high = (centre - half).tolist(), (centre + half).tolist()
+        near = p.getOverlappingObjects(low, high, physicsClientId=client_id) or ()  # None when empty
+        return any(body != ignore for body, _ in near)
+
+    def rays(self, carrier: np.ndarray) -> np.ndarray:
+        """All rays in the world, (3m, 3): the starts, then the ends, then the directions reversed."""
+        return self._rows @ carrier[:3].T
+
+    def cast(self, client_id: int, carrier: np.ndarray) -> RayHits:
+        """Cast all rays with the carrier at `carrier` (4×4, world)."""
+        world, m = self.rays(carrier), self.count
+        results = p.rayTestBatch(world[:m], world[m : 2 * m], numThreads=1, physicsClientId=client_id)
         body, link, fraction, _, normals = zip(*results, strict=True)
-        along = np.fromiter(fraction, float, n * k).reshape(n, k) * self._cast_length - self.backset
+        if max(body) < 0:  # nothing met: the common case of the short IR rays in free space
+            return self.misses
+        if m <= FEW_RAYS:  # the ultrasound's beam: on a handful of rays plain floats are cheaper
+            reversed_directions = world[2 * m :].tolist()
+            backset, shape = self._backset, self.shape
+            along = zip(fraction, self._lengths, strict=True)
+            distance = [max(f * length - backset, 0.0) for f, length in along]
+            cos_incidence = [
+                max(n[0] * d[0] + n[1] * d[1] + n[2] * d[2], 0.0)
+                for n, d in zip(normals, reversed_directions, strict=True)
+            ]
+            return RayHits(body, link, np.reshape(distance, shape), np.reshape(cos_incidence, shape))
+        along = np.fromiter(fraction, float, m) * self._length - self._backset
+        normals = np.fromiter(chain.from_iterable(normals), float, 3 * m).reshape(m, 3)
         # cos θ = −(ray direction) · normal; a ray that met nothing has a zero normal
-        normals = np.fromiter(chain.from_iterable(normals), float, 3 * n * k).reshape(n, k, 3)
-        cos_inc = -np.einsum("nki,nki->nk", world[:, 2 * k :], normals)
-        return RayHits(body, link, np.maximum(along, 0.0), np.maximum(cos_inc, 0.0))
+        cos_incidence = np.einsum("ki,ki->k", world[2 * m :], normals)
+        distance, cos_incidence = np.maximum(along, 0.0), np.maximum(cos_incidence, 0.0)
+        return RayHits(body, link, distance.reshape(self.shape), cos_incidence.reshape(self.shape))
 
 
 class InfraredArray:
@@ -127,21 +197,34 @@ class InfraredArray:
     def rays_per_sensor(self) -> int:
         return len(self._cone.directions)
 
+    def mount(self, frames: np.ndarray) -> RayBundle:
+        """The array's beams at fixed frames (n, 4, 4) of a carrier, for sample_hits()."""
+        return self._cone.mount(frames)
+
     # ------------------------------------------------------------ sampling
     def intensity(self, client_id: int, poses_world: list[np.ndarray], material_of: MaterialOf) -> np.ndarray:
         """The noise-free, unquantized reading of each sensor, in counts (the mean of many samples)."""
-        poses = np.asarray(poses_world, dtype=float).reshape(-1, 4, 4)
-        hits = self._cone.cast(client_id, poses)
+        return self.intensity_of(self._cone.cast(client_id, poses_world), material_of)
+
+    def intensity_of(self, hits: RayHits, material_of: MaterialOf) -> np.ndarray:
+        """intensity() of rays already cast (the beams of this array, sensor-major)."""
         if max(hits.body) < 0:  # nothing within range: the common case in free space
-            return np.zeros(len(poses))
+            return np.zeros(len(hits.distance))
         rho = self._reflectances(hits, material_of)  # 0 for a ray that met nothing
         falloff = (NEAR_FIELD / (hits.distance + NEAR_FIELD)) ** 2
         return GAIN_COUNTS * (rho * falloff) @ self._weights
 
     def sample(self, client_id: int, poses_world: list[np.ndarray], material_of: MaterialOf) -> np.ndarray:
         """Raw readings, one per pose (RF LF RC LC RE LE for the gripper), in counts; 0 is no echo."""
-        mean = self.intensity(client_id, poses_world, material_of)
-        noise = self._rng.standard_normal(len(mean))
+        return self.sample_hits(self._cone.cast(client_id, poses_world), material_of)
+
+    def sample_hits(self, hits: RayHits, material_of: MaterialOf) -> np.ndarray:
+        """sample() of rays already cast (by a RayBundle of mount(), say)."""
+        noise = self._rng.standard_normal(len(hits.distance))
+        if max(hits.body) < 0:  # nothing in range (the common case): the noise floor alone
+            counts = np.rint(noise * NOISE_FLOOR_COUNTS) if self._noise else np.zeros(len(noise))
+            return np.where(counts < THRESHOLD_COUNTS, 0.0, counts)
+        mean = self.intensity_of(hits, material_of)
         if self._noise:
             mean = mean + noise * np.hypot(NOISE_FLOOR_COUNTS, NOISE_RELATIVE * mean)
         counts = np.minimum(np.rint(mean), ADC_MAX)
@@ -151,10 +234,12 @@ class InfraredArray:
     def _reflectances(hits: RayHits, material_of: MaterialOf) -> np.ndarray:
         """ρ (n, k) of each ray's surface at its incidence."""
         keys = list(zip(hits.body, hits.link, strict=True))
-        column_of = {}  # the column of MATERIAL_TABLE of each surface seen, asked once each
-        for key in dict.fromkeys(keys):
-            column_of[key] = NOTHING if key[0] < 0 else MATERIAL_COLUMN[material(material_of(*key)).name]
-        diffuse, specular, shininess = MATERIAL_TABLE[:, [column_of[key] for key in keys]]
+        column_of = {  # the column of MATERIAL_TABLE of each surface seen, asked once each
+            key: NOTHING if key[0] < 0 else MATERIAL_COLUMN[material(material_of(*key)).name]
+            for key in set(keys)
+        }
+        columns = np.fromiter(map(column_of.__getitem__, keys), np.intp, len(keys))
+        diffuse, specular, shininess = MATERIAL_TABLE.take(columns, axis=1)
         c = hits.cos_incidence.ravel()
         rho = diffuse * c + specular * np.maximum(2.0 * c * c - 1.0, 0.0) ** shininess
         return rho.reshape(hits.cos_incidence.shape)

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from sim.sensors.infrared import RayCone, cone_directions
+from sim.sensors.infrared import RayBundle, RayCone, RayHits, cone_directions
 
 DEAD_ZONE = 0.30  # m
 MAX_RANGE = 1.80  # m
@@ -38,21 +38,33 @@ class Ultrasound:
         directions = cone_directions(ring_rays, BEAM_HALF_ANGLE)
         self._cone = RayCone(directions, np.full(len(directions), MAX_RANGE))
 
+    def mount(self, frame: np.ndarray) -> RayBundle:
+        """The beam at a fixed frame (4×4) of a carrier, for sample_hits()."""
+        return self._cone.mount(frame)
+
     def echo(self, client_id: int, pose_world: np.ndarray) -> float | None:
         """The noise-free distance of the nearest heard echo, m, or None."""
-        hits = self._cone.cast(client_id, np.asarray(pose_world, dtype=float).reshape(1, 4, 4))
+        return self.echo_of(self._cone.cast(client_id, pose_world))
+
+    @staticmethod
+    def echo_of(hits: RayHits) -> float | None:
+        """echo() of the beam's rays already cast."""
         if max(hits.body) < 0:
             return None
         # a ray that met nothing has cos_incidence 0: never heard
-        heard = (hits.distance >= DEAD_ZONE) & (hits.cos_incidence >= COS_MAX_INCIDENCE)
-        if not heard.any():
-            return None
-        return float(hits.distance[heard].min())
+        # (plain floats: on five rays they are faster than numpy)
+        rays = zip(hits.distance.ravel().tolist(), hits.cos_incidence.ravel().tolist(), strict=True)
+        heard = [d for d, c in rays if d >= DEAD_ZONE and c >= COS_MAX_INCIDENCE]
+        return min(heard) if heard else None
 
     def sample(self, client_id: int, pose_world: np.ndarray) -> float | None:
         """One ranging: m, to the counter's resolution, or None (no echo, or in the dead zone)."""
+        return self.sample_hits(self._cone.cast(client_id, pose_world))
+
+    def sample_hits(self, hits: RayHits) -> float | None:
+        """sample() of the beam's rays already cast (by a RayBundle of mount(), say)."""
         noise = self._rng.standard_normal() * self._noise  # drawn every sample: streams stay aligned
-        r = self.echo(client_id, pose_world)
+        r = self.echo_of(hits)
         if r is None:
             return None
         measured = round((r + noise) / RESOLUTION) * RESOLUTION
