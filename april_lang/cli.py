@@ -8,6 +8,7 @@ No Python traceback ever reaches the user: an internal failure is reported as an
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from typing import TextIO
 
@@ -26,7 +27,7 @@ USAGE = """usage: april run FILE [--trace CSV] [--plot PNG] [--snapshot PNG] [--
                           [--seed N] [--max-steps N]
        april check FILE
        april disasm FILE
-       april repl
+       april repl [--gui] [--period MS] [--seed N] [--max-steps N]
        april            (the same as april repl)"""
 
 
@@ -49,14 +50,28 @@ def make_parser() -> Parser:
     run.add_argument("--trace", metavar="CSV")
     run.add_argument("--plot", metavar="PNG")
     run.add_argument("--snapshot", metavar="PNG")
-    run.add_argument("--gui", action="store_true")
-    run.add_argument("--period", metavar="MS", type=float, default=28.0)
-    run.add_argument("--seed", metavar="N", type=int, default=0)
-    run.add_argument("--max-steps", metavar="N", type=int, default=None)
+    add_cell_options(run)
     for name in ("check", "disasm"):
         sub.add_parser(name, add_help=False).add_argument("file")
-    sub.add_parser("repl", add_help=False)
+    add_cell_options(sub.add_parser("repl", add_help=False))
     return p
+
+
+def add_cell_options(p: argparse.ArgumentParser) -> None:
+    """The options of the simulated cell, shared by `run` and `repl`."""
+    p.add_argument("--gui", action="store_true")
+    p.add_argument("--period", metavar="MS", type=float, default=28.0)
+    p.add_argument("--seed", metavar="N", type=int, default=0)
+    p.add_argument("--max-steps", metavar="N", type=int, default=None)
+
+
+def check_cell_options(args: argparse.Namespace) -> None:
+    if not 1 <= args.period <= 28:
+        raise UsageError(f"--period must be between 1 and 28 ms, found {args.period:g}")
+    if args.max_steps is not None and args.max_steps < 1:
+        raise UsageError(f"--max-steps must be a positive number, found {args.max_steps}")
+    if args.gui and not os.environ.get("DISPLAY"):
+        raise UsageError("--gui needs a display: DISPLAY is not set")
 
 
 def read_source(path: str) -> str:
@@ -81,10 +96,7 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO, stdin: TextIO) -
     from april_lang.driver import Output, RunOptions, compile_source, make_context
     from april_lang.vm import InternalError, Machine
 
-    if not 1 <= args.period <= 28:
-        raise UsageError(f"--period must be between 1 and 28 ms, found {args.period:g}")
-    if args.max_steps is not None and args.max_steps < 1:
-        raise UsageError(f"--max-steps must be a positive number, found {args.max_steps}")
+    check_cell_options(args)
     for opt in ("trace", "plot", "snapshot"):
         value = getattr(args, opt)
         if value is not None and not value:
@@ -117,8 +129,18 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO, stdin: TextIO) -
 
 
 def finish_robot(ctx: object, err: TextIO) -> None:
-    """Let the robot runtime write its trace/plot files and stop the simulator, if it was started."""
+    """Let the robot runtime write its trace/plot files and stop the simulator, if it was started.
+
+    A program that never used the robot but asked for --plot or --snapshot gets the cell
+    started now, so that the files it asked for are written (the cell at READY, an empty plot)."""
     robot = getattr(ctx, "robot_instance", None)
+    options = getattr(ctx, "options", None)
+    if robot is None and options is not None and (options.plot or options.snapshot):
+        try:
+            robot = ctx.robot  # type: ignore[attr-defined]
+        except Exception as e:  # noqa: BLE001 -- reported, the program's result stands
+            err.write(f"april: warning: cannot start the cell for --plot/--snapshot: {e}\n")
+            return
     if robot is not None and hasattr(robot, "close"):
         try:
             robot.close()
@@ -150,10 +172,15 @@ def cmd_disasm(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     return EXIT_OK
 
 
-def cmd_repl(out: TextIO, err: TextIO, stdin: TextIO) -> int:
+def cmd_repl(args: argparse.Namespace | None, out: TextIO, err: TextIO, stdin: TextIO) -> int:
+    from april_lang.driver import RunOptions
     from april_lang.repl import run_repl
 
-    return run_repl(stdin, out, err)
+    options = RunOptions()
+    if args is not None and args.command == "repl":
+        check_cell_options(args)
+        options = RunOptions(gui=args.gui, period_ms=args.period, seed=args.seed, max_steps=args.max_steps)
+    return run_repl(stdin, out, err, options)
 
 
 def main(
@@ -172,7 +199,7 @@ def main(
             return EXIT_OK
         args = make_parser().parse_args(argv)
         if args.command in (None, "repl"):
-            return cmd_repl(out, err, stdin)
+            return cmd_repl(args, out, err, stdin)
         if args.command == "run":
             return cmd_run(args, out, err, stdin)
         if args.command == "check":

@@ -19,6 +19,7 @@ scripted session prints only what its program prints (and errors on stderr).
 
 from __future__ import annotations
 
+import dataclasses
 import io
 import os
 import signal
@@ -179,8 +180,9 @@ def is_complete(text: str) -> bool:
 class Repl:
     """The read-eval loop: prompts, continuation lines, the ':' commands, Ctrl-C."""
 
-    def __init__(self, stdin: TextIO, out: TextIO, err: TextIO):
+    def __init__(self, stdin: TextIO, out: TextIO, err: TextIO, options: RunOptions | None = None):
         self.stdin, self.out, self.err = stdin, out, err
+        self.options = options or RunOptions()
         self.interactive = stdin is sys.stdin and _isatty(stdin) and _isatty(sys.stdout)
         self.trace_dir = tempfile.TemporaryDirectory(prefix="april-repl-")
         self.session = self.new_session()
@@ -189,7 +191,7 @@ class Repl:
     def new_session(self) -> Session:
         # The robot always records a trace (into a scratch file) so that :plot has something to draw.
         trace = os.path.join(self.trace_dir.name, "session.csv")
-        return Session(self.out, self.err, self.stdin, RunOptions(trace=trace))
+        return Session(self.out, self.err, self.stdin, dataclasses.replace(self.options, trace=trace))
 
     # ------------------------------------------------------------ the loop
 
@@ -374,5 +376,6 @@ def _main_thread() -> bool:
     return threading.current_thread() is threading.main_thread()
 
 
-def run_repl(stdin: TextIO, out: TextIO, err: TextIO) -> int:
-    return Repl(stdin, out, err).run()
+def run_repl(stdin: TextIO, out: TextIO, err: TextIO, options: RunOptions | None = None) -> int:
+    """The session; options are those of `april repl` (--seed, --period, --gui, --max-steps)."""
+    return Repl(stdin, out, err, options).run()
