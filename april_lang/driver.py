@@ -230,28 +230,32 @@ class ReplSession:
         self.nprocs = 0
         self.count = 0
 
-    def feed(self, text: str) -> int:
+    def feed(self, text: str, filename: str = "<repl>") -> int:
         """Check, compile and run one input; returns the exit status it would have as a program."""
-        from april_lang import ast as A
         from april_lang.parser import parse_repl
 
         self.count += 1
-        name = f"<input {self.count}>"
         try:
             items = parse_repl(text)
         except CompileErrors as e:
-            return self.compile_errors(name, text, e)
+            return self.report(filename, text, e)
+        return self.run_items(items, text, filename)
+
+    def run_items(self, items: list[Any], text: str, filename: str) -> int:
+        """Check, compile and run one input's items; errors are reported under filename."""
+        from april_lang import ast as A
+        from april_lang.vm import run_guarded
+
+        name = f"<input {self.count}>"
         chk = self.checker
         chk.errors = []
-        imports = [i for i in items if isinstance(i, A.Import)]
-        decls = [i for i in items if isinstance(i, A.Decl)]
         stmts = [i for i in items if isinstance(i, A.Stmt)]
-        for imp in imports:
+        for imp in (i for i in items if isinstance(i, A.Import)):
             chk.import_(imp)
-        chk.declarations(decls)
+        chk.declarations([i for i in items if isinstance(i, A.Decl)])
         chk.statements(stmts)
         if chk.errors:
-            return self.compile_errors(name, text, CompileErrors(chk.errors))
+            return self.report(filename, text, CompileErrors(chk.errors))
         self.prog.modules.update(self.info.natives)
         self.compiler.add_procs(self.info.procs[self.nprocs :])
         self.nprocs = len(self.info.procs)
@@ -261,27 +265,26 @@ class ReplSession:
             self.machine = Machine(self.prog, self.ctx)
         else:
             self.machine.sync()
-        from april_lang.vm import run_guarded
-
         try:
             run_guarded(self.machine.namespace[f"P{index}"], name, tick=self.out.flush)
         except InternalError as e:
-            self.out.flush()
-            self.err.write(format_runtime_error("<repl>", text, e.error))
-            return e.error.exit_status
+            return self.runtime_error(filename, text, e.error)
         except AprilRuntimeError as e:
-            self.out.flush()
-            self.err.write(format_runtime_error("<repl>", text, e))
-            return e.exit_status
+            return self.runtime_error(filename, text, e)
         finally:
             self.out.flush()
         return EXIT_OK
 
-    def compile_errors(self, name: str, text: str, e: CompileErrors) -> int:
+    def report(self, filename: str, text: str, e: CompileErrors) -> int:
         self.out.flush()
         for d in e.diagnostics:
-            self.err.write(format_compile_error("<repl>", text, d))
+            self.err.write(format_compile_error(filename, text, d))
         return EXIT_COMPILE
+
+    def runtime_error(self, filename: str, text: str, e: AprilRuntimeError) -> int:
+        self.out.flush()
+        self.err.write(format_runtime_error(filename, text, e))
+        return e.exit_status
 
 
 def empty_body() -> Any:

@@ -27,16 +27,11 @@ import sys
 import tempfile
 from typing import Any, TextIO
 
-from april_lang import ast as A
 from april_lang.driver import ReplSession, RunOptions
 from april_lang.errors import (
-    EXIT_COMPILE,
     EXIT_OK,
     EXIT_USAGE,
-    AprilRuntimeError,
     CompileErrors,
-    format_compile_error,
-    format_runtime_error,
 )
 
 PROMPT, MORE = "april> ", "  ...> "
@@ -85,16 +80,6 @@ class Session(ReplSession):
         robot = self.robot
         return robot is not None and robot.motion.name != "Idle"
 
-    def feed(self, text: str, filename: str = "<repl>") -> int:
-        from april_lang.parser import parse_repl
-
-        self.count += 1
-        try:
-            items = parse_repl(text)
-        except CompileErrors as e:
-            return self.report(filename, text, e)
-        return self.run_items(items, text, filename)
-
     def load(self, path: str) -> int:
         """Run a program module in the session: its imports, its declarations, its body."""
         from april_lang.parser import parse_module
@@ -112,51 +97,6 @@ class Session(ReplSession):
             return self.report(path, source, e)
         items: list[Any] = [*module.imports, *module.decls, *(module.body or [])]
         return self.run_items(items, source, path)
-
-    def run_items(self, items: list[Any], text: str, filename: str) -> int:
-        """Check, compile and run one input's items (ReplSession.feed after its parse, with the
-        file name that errors are reported under)."""
-        from april_lang.vm import InternalError, Machine, run_guarded
-
-        name = f"<input {self.count}>"
-        chk = self.checker
-        chk.errors = []
-        stmts = [i for i in items if isinstance(i, A.Stmt)]
-        for imp in (i for i in items if isinstance(i, A.Import)):
-            chk.import_(imp)
-        chk.declarations([i for i in items if isinstance(i, A.Decl)])
-        chk.statements(stmts)
-        if chk.errors:
-            return self.report(filename, text, CompileErrors(chk.errors))
-        self.prog.modules.update(self.info.natives)
-        self.compiler.add_procs(self.info.procs[self.nprocs :])
-        self.nprocs = len(self.info.procs)
-        self.prog.source = text
-        index = self.compiler.add_body(stmts, name)
-        if self.machine is None:
-            self.machine = Machine(self.prog, self.ctx)
-        else:
-            self.machine.sync()
-        try:
-            run_guarded(self.machine.namespace[f"P{index}"], name, tick=self.out.flush)
-        except InternalError as e:
-            return self.runtime_error(filename, text, e.error)
-        except AprilRuntimeError as e:
-            return self.runtime_error(filename, text, e)
-        finally:
-            self.out.flush()
-        return EXIT_OK
-
-    def report(self, filename: str, text: str, e: CompileErrors) -> int:
-        self.out.flush()
-        for d in e.diagnostics:
-            self.err.write(format_compile_error(filename, text, d))
-        return EXIT_COMPILE
-
-    def runtime_error(self, filename: str, text: str, e: AprilRuntimeError) -> int:
-        self.out.flush()
-        self.err.write(format_runtime_error(filename, text, e))
-        return e.exit_status
 
     def close(self) -> None:
         """Stop tracing, close the trace and shut the simulator down."""
