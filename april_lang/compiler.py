@@ -177,34 +177,28 @@ class Compiler:
     # ------------------------------------------------------------ variables
 
     def load_var(self, sym: VarSym) -> None:
-        lvl = self.code.level
         if sym.native_module:
             self.emit("NATIVE_VAR", self.native_var(sym))
-        elif sym.level == 0:
-            self.emit("LOAD_G", sym.index)
-        elif sym.level == lvl:
-            self.emit("LOAD_VP" if sym.is_var_param and not T.is_aggregate(sym.type) else "LOAD_L", sym.index)
         else:
-            op = "LOAD_UPVP" if sym.is_var_param and not T.is_aggregate(sym.type) else "LOAD_UP"
-            self.emit(op, lvl - sym.level, sym.index)
+            # An aggregate VAR parameter is the array/record itself, loaded like a local.
+            self.access_var("LOAD", sym, sym.is_var_param and not T.is_aggregate(sym.type))
 
     def store_var(self, sym: VarSym) -> None:
-        lvl = self.code.level
-        if sym.level == 0:
-            self.emit("STORE_G", sym.index)
-        elif sym.level == lvl:
-            self.emit("STORE_VP" if sym.is_var_param else "STORE_L", sym.index)
-        else:
-            self.emit("STORE_UPVP" if sym.is_var_param else "STORE_UP", lvl - sym.level, sym.index)
+        self.access_var("STORE", sym, sym.is_var_param)
 
     def ref_var(self, sym: VarSym) -> None:
+        self.access_var("REF", sym, sym.is_var_param)
+
+    def access_var(self, kind: str, sym: VarSym, through_ref: bool) -> None:
+        """Emit kind_G (global), kind_L / kind_VP (local, or a VAR parameter's referent) or
+        kind_UP / kind_UPVP (a local of an enclosing procedure, levels up)."""
         lvl = self.code.level
         if sym.level == 0:
-            self.emit("REF_G", sym.index)
+            self.emit(f"{kind}_G", sym.index)
         elif sym.level == lvl:
-            self.emit("REF_VP" if sym.is_var_param else "REF_L", sym.index)
+            self.emit(f"{kind}_VP" if through_ref else f"{kind}_L", sym.index)
         else:
-            self.emit("REF_UPVP" if sym.is_var_param else "REF_UP", lvl - sym.level, sym.index)
+            self.emit(f"{kind}_UPVP" if through_ref else f"{kind}_UP", lvl - sym.level, sym.index)
 
     def native_var(self, sym: VarSym) -> int:
         mod = self.info.natives[sym.native_module]
