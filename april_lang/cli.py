@@ -8,6 +8,7 @@ No Python traceback ever reaches the user: an internal failure is reported as an
 from __future__ import annotations
 
 import argparse
+import importlib.util
 import os
 import sys
 from typing import TextIO
@@ -101,6 +102,8 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO, stdin: TextIO) -
         value = getattr(args, opt)
         if value is not None and not value:
             raise UsageError(f"--{opt} needs a file name")
+    if args.plot and importlib.util.find_spec("matplotlib") is None:
+        raise UsageError("--plot needs matplotlib, which is not installed: pip install 'april-lang[plot]'")
     source = read_source(args.file)
     try:
         prog = compile_source(source, args.file)

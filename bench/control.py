@@ -8,7 +8,9 @@ For each control period (1 ms and 28 ms), in one run:
     with the very twists the controller sent, replayed tick by tick (same contact, same
     physics, no runtime), so that controlled / bare is the runtime's overhead.
 
-Each pair is run --repeat times (default 3), alternating, and the fastest of each counts.
+Each pair is run --repeat times (default 3), alternating, and the fastest of each counts;
+both wall time and this process's CPU time are measured (on a shared machine the CPU
+time is the steadier figure: other processes do not add to it).
 Bars (issue 4): RTF >= 10 at 1 ms; overhead <= 2x bare stepping.
 
     .venv/bin/python bench/control.py [--trace] [--repeat N]
@@ -17,6 +19,7 @@ Bars (issue 4): RTF >= 10 at 1 ms; overhead <= 2x bare stepping.
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import tempfile
 import time
@@ -53,8 +56,8 @@ def to_start(cell: SimCell, period_ms: int, trace: str | None) -> Robot:
     return robot
 
 
-def controlled(period_ms: int, trace: bool) -> tuple[float, float, list[tuple[int, np.ndarray]]]:
-    """(wall s, simulated s, [(tick index, twist)]) of one Table 1(a) follow."""
+def controlled(period_ms: int, trace: bool) -> tuple[float, float, float, list[tuple[int, np.ndarray]]]:
+    """(wall s, CPU s, simulated s, [(tick index, twist)]) of one Table 1(a) follow."""
     cell = SimCell(seed=0)
     path = tempfile.mktemp(suffix=".csv") if trace else None
     robot = to_start(cell, period_ms, path)
@@ -68,49 +71,58 @@ def controlled(period_ms: int, trace: bool) -> tuple[float, float, list[tuple[in
 
     cell.command_cartesian_velocity = record  # type: ignore[method-assign]
     tip = robot.peg_tip()
-    t0, wall0 = cell.time(), time.perf_counter()
-    robot.compmove(
-        Sensor.ForceSensor, tip, contour_pose(robot, 310.0, 0.0), Force((0, 0, 5.0, 0, 0, 0)), Reached(1)
-    )
-    wall = time.perf_counter() - wall0
+    target = contour_pose(robot, 310.0, 0.0)
+    t0, wall0, cpu0 = cell.time(), time.perf_counter(), time.process_time()
+    robot.compmove(Sensor.ForceSensor, tip, target, Force((0, 0, 5.0, 0, 0, 0)), Reached(1))
+    wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
     sim = cell.time() - t0
     robot.close()
     cell.close()
-    return wall, sim, sent
+    return wall, cpu, sim, sent
 
 
-def bare(period_ms: int, sim_seconds: float, sent: list[tuple[int, np.ndarray]]) -> float:
-    """Wall time of stepping a fresh cell for sim_seconds with the recorded twists."""
+def bare(period_ms: int, sim_seconds: float, sent: list[tuple[int, np.ndarray]]) -> tuple[float, float]:
+    """(wall s, CPU s) of stepping a fresh cell for sim_seconds with the recorded twists."""
     cell = SimCell(seed=0)
     to_start(cell, period_ms, None).close()
     ticks = round(sim_seconds / cell.tick)
     commands = dict(sent)
-    wall0 = time.perf_counter()
+    wall0, cpu0 = time.perf_counter(), time.process_time()
     for k in range(ticks):
         twist = commands.get(k)
         if twist is not None:
             cell.command_cartesian_velocity(twist)
         cell.step(cell.tick)
-    wall = time.perf_counter() - wall0
+    wall, cpu = time.perf_counter() - wall0, time.process_time() - cpu0
     cell.close()
-    return wall
+    return wall, cpu
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--trace", action="store_true", help="write the trace CSV during the controlled runs")
+    ap.add_argument("--repeat", type=int, default=3, help="runs of each pair; the fastest counts (default 3)")
     args = ap.parse_args()
-    print(f"Table 1(a) contour following, Speed 10 mm/s, fzd 5 N, trace {'on' if args.trace else 'off'}")
     print(
-        f"{'period':>7} {'sim s':>7} {'wall s':>7} {'RTF':>6} {'bare s':>7} {'bare RTF':>8} {'overhead':>8}"
+        f"Table 1(a) contour following, Speed 10 mm/s, fzd 5 N, trace {'on' if args.trace else 'off'}, "
+        f"best of {args.repeat}"
+    )
+    print(
+        f"{'period':>7} {'time':>4} {'sim s':>7} {'ctrl s':>7} {'RTF':>6} {'bare s':>7} {'bare RTF':>8} "
+        f"{'overhead':>8}"
     )
     for period_ms in (1, 28):
-        wall, sim, sent = controlled(period_ms, args.trace)
-        bare_wall = bare(period_ms, sim, sent)
-        print(
-            f"{period_ms:>5}ms {sim:7.2f} {wall:7.2f} {sim / wall:6.1f} {bare_wall:7.2f} "
-            f"{sim / bare_wall:8.1f} {wall / bare_wall:7.2f}x"
-        )
+        best = {"wall": [math.inf, math.inf], "cpu": [math.inf, math.inf]}
+        for _ in range(max(1, args.repeat)):
+            wall, cpu, sim, sent = controlled(period_ms, args.trace)
+            bare_wall, bare_cpu = bare(period_ms, sim, sent)
+            best["wall"] = [min(best["wall"][0], wall), min(best["wall"][1], bare_wall)]
+            best["cpu"] = [min(best["cpu"][0], cpu), min(best["cpu"][1], bare_cpu)]
+        for clock, (ctrl_s, bare_s) in best.items():
+            print(
+                f"{period_ms:>5}ms {clock:>4} {sim:7.2f} {ctrl_s:7.2f} {sim / ctrl_s:6.1f} {bare_s:7.2f} "
+                f"{sim / bare_s:8.1f} {ctrl_s / bare_s:7.2f}x"
+            )
     print("bars: RTF >= 10 at 1 ms; overhead <= 2x bare stepping")
 
 

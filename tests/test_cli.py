@@ -79,6 +79,26 @@ def test_usage_errors_exit_2(tmp_path, argv, words):
     assert words in err and "usage:" in err and "Traceback" not in err
 
 
+def test_gui_without_a_display_is_a_usage_error(tmp_path, monkeypatch):
+    monkeypatch.delenv("DISPLAY", raising=False)
+    for command in (["run", write(tmp_path, HELLO)], ["repl"]):
+        status, out, err = main(*command, "--gui")
+        assert status == 2 and "--gui needs a display" in err and out == ""
+
+
+def test_plot_without_matplotlib_is_a_clear_usage_error(tmp_path, monkeypatch):
+    import importlib.util
+
+    real_find_spec = importlib.util.find_spec
+    def find_spec(name, *args):
+        return None if name == "matplotlib" else real_find_spec(name, *args)
+
+    monkeypatch.setattr(importlib.util, "find_spec", find_spec)
+    status, out, err = main("run", write(tmp_path, HELLO), "--plot", str(tmp_path / "p.png"))
+    assert status == 2 and "pip install 'april-lang[plot]'" in err and out == ""
+    assert not (tmp_path / "p.png").exists()
+
+
 def test_run_options_are_accepted(tmp_path):
     path = write(tmp_path, HELLO)
     trace = str(tmp_path / "t.csv")

@@ -134,6 +134,7 @@ class CompMove:
         ]
         self.joint_low = robot.lower + JOINT_MARGIN
         self.joint_high = robot.upper - JOINT_MARGIN
+        self.joint_low_list, self.joint_high_list = self.joint_low.tolist(), self.joint_high.tolist()
         self.contact_made = False
         self.gone_for = 0.0
         self.elapsed = 0.0
@@ -142,6 +143,7 @@ class CompMove:
         tool = robot.force_reader.tool
         sensor = robot.sensor_in_flange_mm
         self.load_mass, self.load_com = tool.mass, tool.com
+        self.load_com_list = [float(c) for c in tool.com]
         self.com_in_flange = sensor[:3, 3] * frames.MM + sensor[:3, :3] @ tool.com  # m
         self.sensor_rot_t = sensor[:3, :3].T
 
@@ -159,13 +161,17 @@ class CompMove:
 
     def run(self) -> Status:
         robot = self.robot
+        ref, cms, to_flange = self.ref, robot.motion.cms, self.to_flange
+        period = robot.period_s
+        tick = robot.backend.tick
+        ticks = max(1, int(round(period / tick)))  # as Robot.end_period_interpolated steps
         while True:
             sample = robot.begin_period("CompMove")
             if sample.stop is not None:
                 return sample.stop
-            pose = sample.flange @ self.ref  # compliance frame in the world, mm
+            pose = sample.flange @ ref  # compliance frame in the world, mm
             # cMs·Fs (the trace frame is the compliance frame), less the load's inertia
-            fc = sample.frame_wrench - robot.motion.cms @ self.inertial_wrench(sample.flange)
+            fc = sample.frame_wrench - cms @ self.inertial_wrench(sample.flange)
             error = self.target_error(pose)
             safety = self.safety(sample, fc)
             if safety is not None:
@@ -175,9 +181,13 @@ class CompMove:
                 robot.backend.hold()
                 robot.q_set = sample.q.copy()
                 return ended
-            goal = rotate_twist(pose[:3, :3], self.to_flange @ self.velocity(fc, error, sample))
-            robot.end_period_interpolated(lambda _t, goal=goal: self.ramp_twist(goal), 0.0)
-            self.elapsed += robot.period_s
+            goal = rotate_twist(pose[:3, :3], to_flange @ self.velocity(fc, error, sample))
+            # Robot.end_period_interpolated, inlined: the twist filter's ticks for one period
+            robot.steps += 1
+            for _ in range(ticks):
+                self.ramp_twist(goal)
+                robot.backend.step(tick)
+            self.elapsed += period
 
     def ramp_twist(self, goal: np.ndarray) -> None:
         """One tick of the commanded twist's first-order filter toward goal."""
@@ -192,10 +202,16 @@ class CompMove:
         acceleration this controller commanded in the last tick: the load as a point mass
         at its centre of mass, f = m·a_com, m = com × f (the sensor reads m·(a − g)).
         a_com = a + α × r; the centripetal ω × (ω × r) is left out (< 0.04 N at 30°/s)."""
+        # the cross products and sums in plain floats (this runs every period)
         rot_f = flange_mm[:3, :3]
-        a_com = self.accel[:3] + frames.cross(self.accel[3:], rot_f @ self.com_in_flange)
-        f = self.load_mass * (self.sensor_rot_t @ (rot_f.T @ a_com))
-        return np.concatenate([f, frames.cross(self.load_com, f)])
+        a0, a1, a2, b0, b1, b2 = self.accel.tolist()
+        r0, r1, r2 = (rot_f @ self.com_in_flange).tolist()
+        a_com = np.array([a0 + (b1 * r2 - b2 * r1), a1 + (b2 * r0 - b0 * r2), a2 + (b0 * r1 - b1 * r0)])
+        m = self.load_mass
+        f0, f1, f2 = (self.sensor_rot_t @ (rot_f.T @ a_com)).tolist()
+        f0, f1, f2 = m * f0, m * f1, m * f2
+        c0, c1, c2 = self.load_com_list
+        return np.array([f0, f1, f2, c1 * f2 - c2 * f1, c2 * f0 - c0 * f2, c0 * f1 - c1 * f0])
 
     def target_error(self, pose: np.ndarray) -> np.ndarray:
         """The target relative to the compliance frame: (x, y, z mm, rotation vector deg)."""
@@ -236,7 +252,8 @@ class CompMove:
     def safety(self, sample: Sample, fc: np.ndarray) -> tuple[Status, str] | None:
         robot = self.robot
         if self.contact_axes:
-            f = [abs(float(fc[i])) for i in self.contact_axes]
+            fcl = fc.tolist()
+            f = [abs(fcl[i]) for i in self.contact_axes]
             if any(fi >= need for fi, need in zip(f, self.contact_need, strict=True)):
                 self.contact_made = True
             if self.contact_made and all(fi < gone for fi, gone in zip(f, self.contact_gone, strict=True)):
@@ -246,7 +263,9 @@ class CompMove:
             else:
                 self.gone_for = 0.0
         q = sample.q
-        if (q < self.joint_low).any() or (q > self.joint_high).any():
+        # in plain floats first: most periods are nowhere near a limit
+        limits = zip(q.tolist(), self.joint_low_list, self.joint_high_list, strict=True)
+        if any(qi < lo or qi > hi for qi, lo, hi in limits):
             near = ((q < self.joint_low) & (sample.qd < 0.0)) | ((q > self.joint_high) & (sample.qd > 0.0))
             if near.any():
                 j = int(np.argmax(near))

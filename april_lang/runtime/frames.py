@@ -173,18 +173,21 @@ def shift_twist_point(twist: np.ndarray, offset: np.ndarray) -> np.ndarray:
 
 def rotation_vector(rot: np.ndarray) -> np.ndarray:
     """Axis·angle (radians) of a rotation matrix."""
-    cos_a = max(-1.0, min(1.0, (np.trace(rot) - 1.0) / 2.0))
+    # in plain floats (this runs every control period; the same IEEE operations as numpy's)
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rot.tolist()
+    cos_a = max(-1.0, min(1.0, (r00 + r11 + r22 - 1.0) / 2.0))
     angle = math.acos(cos_a)
-    axis = np.array([rot[2, 1] - rot[1, 2], rot[0, 2] - rot[2, 0], rot[1, 0] - rot[0, 1]])
+    a0, a1, a2 = r21 - r12, r02 - r20, r10 - r01
     if angle < 1e-9:
-        return axis / 2.0
+        return np.array([a0 / 2.0, a1 / 2.0, a2 / 2.0])
     if math.pi - angle < 1e-6:
         # near 180°: the axis from the symmetric part
         m = (rot + np.eye(3)) / 2.0
         k = int(np.argmax(np.diag(m)))
         ax = m[:, k] / math.sqrt(max(m[k, k], 1e-12))
         return ax * angle
-    return axis * (angle / (2.0 * math.sin(angle)))
+    scale = angle / (2.0 * math.sin(angle))
+    return np.array([a0 * scale, a1 * scale, a2 * scale])
 
 
 def rotation_from_vector(v: np.ndarray) -> np.ndarray:

@@ -54,7 +54,7 @@ STOP_MAX = 2.0  # s: longest wait for the arm to come to rest after a stop
 TARE_SAMPLES = 64
 
 
-@dataclass
+@dataclass(slots=True)
 class Sample:
     """What one control period saw at its start."""
 
@@ -77,6 +77,9 @@ class MotionContext:
     frame: np.ndarray  # the trace frame relative to the flange, mm (compliance frame, else the tool)
     sample_prox: bool  # sample the IR sensors and the ultrasound each period
     cms: np.ndarray  # 6×6: sensor-frame wrench -> trace frame
+    # the Robot's force_cms when cms equals it (the compliance frame is the ForceRef): the
+    # period's force is then its trace-frame wrench too, one product fewer per period
+    same_as_force: np.ndarray | None = None
 
 
 class Robot:
@@ -122,6 +125,7 @@ class Robot:
         self.correction_c: Correction | None = None  # None: damping.default_correction
         self.tolerating = False
         self.limit = np.array(RATED_LIMIT)
+        self.limit_list = list(RATED_LIMIT)  # self.limit as floats, for over_force
         self.last_status = Status.Ok
         self.refused_status = Status.Ok
         self.refused_message = ""
@@ -148,10 +152,13 @@ class Robot:
             self._halt_arm(name, "MaxSteps", row_written=False)
             self.flush()
             raise RuntimeFault(f"the run reached the --max-steps limit of {self.max_steps} control periods")
-        sample = self.sample(self.motion.sample_prox or self.trace_sensors)
+        motion = self.motion
+        sample = self.sample(motion.sample_prox or self.trace_sensors)
         force = self.force_cms @ sample.wrench
-        sample.frame_wrench = self.motion.cms @ sample.wrench
-        self.write_row(sample, name, "")
+        same = motion.same_as_force is not None and motion.same_as_force is self.force_cms
+        sample.frame_wrench = force if same else motion.cms @ sample.wrench
+        if self.trace is not None:
+            self.write_row(sample, name, "")
         over = self.over_force(force)
         self.prev_force = force
         if over is not None:
@@ -182,16 +189,18 @@ class Robot:
             ir = self.prox_reader.distances(b.read_ir())
             u = b.read_ultrasound()
             us = NO_ECHO if u is None else u * 1000.0
-        return Sample(
-            b.time(), b.joint_positions(), b.joint_velocities(), frames.from_si(flange_m), wrench, ir, us
-        )
+        flange = flange_m.copy()  # frames.from_si, without its checks: this runs every period
+        flange[:3, 3] /= frames.MM
+        return Sample(b.time(), b.joint_positions(), b.joint_velocities(), flange, wrench, ir, us)
 
     def wrench_to(self, frame_in_flange: np.ndarray) -> np.ndarray:
         """cMs: the 6×6 taking a sensor-frame wrench to a frame fixed to the flange (mm)."""
         return frames.wrench_transform(frames.inverse(frame_in_flange) @ self.sensor_in_flange_mm)
 
     def context(self, name: str, frame: np.ndarray, sample_prox: bool) -> MotionContext:
-        return MotionContext(name, frame, sample_prox, self.wrench_to(frame))
+        cms = self.wrench_to(frame)
+        same = self.force_cms if np.array_equal(cms, self.force_cms) else None
+        return MotionContext(name, frame, sample_prox, cms, same)
 
     def write_row(self, sample: Sample, name: str, status: str) -> None:
         if self.trace is None:
@@ -205,16 +214,14 @@ class Robot:
     def over_force(self, force: np.ndarray) -> str | None:
         """A message when a component is over its limit now, or will be after one more period
         growing as it grew in the last one."""
-        predicted = force if self.prev_force is None else 2.0 * force - self.prev_force
-        worst = np.maximum(np.abs(force), np.abs(predicted))
-        if not (worst > self.limit).any():
-            return None
-        for i in range(6):
-            if worst[i] > self.limit[i]:
+        # in plain floats (the same IEEE operations as numpy's, a fraction of the calls' cost)
+        now = force.tolist()
+        before = now if self.prev_force is None else self.prev_force.tolist()  # no growth yet
+        for i, (f, p, limit) in enumerate(zip(now, before, self.limit_list, strict=True)):
+            if abs(f) > limit or abs(2.0 * f - p) > limit:
                 unit = "N" if i < 3 else "N·m"
                 name = ("fx", "fy", "fz", "mx", "my", "mz")[i]
-                limit = self.limit[i]
-                return f"over-force: {name} = {force[i]:.2f} {unit} reaching the limit {limit:.2f} {unit}"
+                return f"over-force: {name} = {f:.2f} {unit} reaching the limit {limit:.2f} {unit}"
         return None
 
     def command_joints(self, q: np.ndarray, qd: np.ndarray) -> None:
@@ -426,6 +433,7 @@ class Robot:
     def force_limit(self, f: Force) -> None:
         values = f.array()
         self.limit = np.where(np.isnan(values), np.array(RATED_LIMIT), np.abs(values))
+        self.limit_list = self.limit.tolist()
 
     # ================================================================ Sensors
 

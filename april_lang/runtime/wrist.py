@@ -33,13 +33,26 @@ class ForceReader:
         self.sensor_in_flange = backend.sensor_frame()
         self.tool = backend.equipped()
         self.bias = np.zeros(6)
+        self._weight_tool: ToolInfo | None = None  # the tool _weight and _com were made for
+        self._weight = 0.0
+        self._com = [0.0, 0.0, 0.0]
 
     def sensor_rotation(self, flange: np.ndarray) -> np.ndarray:
         return flange[:3, :3] @ self.sensor_in_flange[:3, :3]
 
     def compensated(self, raw: np.ndarray, flange: np.ndarray) -> np.ndarray:
         """Sensor-frame wrench without the tool's weight and the tare bias."""
-        return raw - load_wrench(self.tool, self.sensor_rotation(flange)) - self.bias
+        if self.tool is not self._weight_tool:  # m·9.81 and the com as floats, once per tool
+            self._weight_tool = self.tool
+            self._weight = self.tool.mass * -GRAVITY[2]
+            self._com = [float(c) for c in self.tool.com]
+        # load_wrench in plain floats: the same IEEE operations, a fraction of numpy's call cost
+        w = self._weight
+        r20, r21, r22 = (flange[:3, :3] @ self.sensor_in_flange[:3, :3])[2].tolist()
+        f0, f1, f2 = w * r20, w * r21, w * r22
+        c0, c1, c2 = self._com
+        load = np.array([f0, f1, f2, c1 * f2 - c2 * f1, c2 * f0 - c0 * f2, c0 * f1 - c1 * f0])
+        return raw - load - self.bias
 
     def tare(self, raw: np.ndarray, flange: np.ndarray) -> None:
         self.bias = np.zeros(6)
