@@ -229,6 +229,7 @@ class ReplSession:
         self.machine: Machine | None = None
         self.nprocs = 0
         self.count = 0
+        self.proc_sources: dict[str, str] = {}  # procedure qualname -> the input that declared it
 
     def feed(self, text: str, filename: str = "<repl>") -> int:
         """Check, compile and run one input; returns the exit status it would have as a program."""
@@ -257,8 +258,11 @@ class ReplSession:
         if chk.errors:
             return self.report(filename, text, CompileErrors(chk.errors))
         self.prog.modules.update(self.info.natives)
-        self.compiler.add_procs(self.info.procs[self.nprocs :])
+        new_procs = self.info.procs[self.nprocs :]
+        self.compiler.add_procs(new_procs)
         self.nprocs = len(self.info.procs)
+        for proc in new_procs:
+            self.proc_sources[proc.qualname] = text
         self.prog.source = text
         index = self.compiler.add_body(stmts, name)
         if self.machine is None:
@@ -282,7 +286,13 @@ class ReplSession:
         return EXIT_COMPILE
 
     def runtime_error(self, filename: str, text: str, e: AprilRuntimeError) -> int:
+        """Report a runtime error with the excerpt of the input that holds the faulting code
+        (a procedure declared in an earlier input shows that input's line), and without the
+        input's own body in the chain: the first line already says where it stopped."""
         self.out.flush()
+        if e.chain:
+            text = self.proc_sources.get(e.chain[0].proc, text)
+            e.chain = [site for site in e.chain if not site.proc.startswith("<input ")]
         self.err.write(format_runtime_error(filename, text, e))
         return e.exit_status
 

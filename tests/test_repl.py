@@ -98,6 +98,21 @@ def test_an_error_does_not_end_the_session(tmp_path: Path) -> None:
     assert "Traceback" not in run.stderr
 
 
+def test_an_error_inside_an_earlier_procedure_shows_that_procedures_line(tmp_path):
+    script = (
+        "VAR a: ARRAY [1..3] OF INTEGER;\n"
+        "PROCEDURE Poke(k: INTEGER); BEGIN a[k] := 0 END Poke;\n"
+        "Poke(7);\n"
+    )
+    run = repl_pipe(script, tmp_path)
+    assert run.returncode == 0
+    first, excerpt, caret, *chain = run.stderr.splitlines()
+    assert first == "<repl>:1:37: runtime error: array index 7 is out of range [1..3]"
+    assert excerpt == "  PROCEDURE Poke(k: INTEGER); BEGIN a[k] := 0 END Poke;"
+    assert caret.index("^") == excerpt.index("k]")
+    assert chain == ["  in Poke at <repl>:1:37"]
+
+
 def test_end_of_input_ends_the_session_without_a_traceback(tmp_path: Path) -> None:
     empty = repl_pipe("", tmp_path)
     assert (empty.returncode, empty.stdout, empty.stderr) == (0, "", "")
