@@ -61,12 +61,11 @@ def controlled(period_ms: int, trace: bool) -> tuple[float, float, float, list[t
     cell = SimCell(seed=0)
     path = tempfile.mktemp(suffix=".csv") if trace else None
     robot = to_start(cell, period_ms, path)
-    sent: list[tuple[int, np.ndarray]] = []
-    command = cell.command_cartesian_velocity
-    start_tick = round(cell.time() / cell.tick)
+    sent: list[tuple[float, np.ndarray]] = []  # (sim time, twist): tick indices made after timing
+    command, clock = cell.command_cartesian_velocity, cell.time
 
     def record(twist: np.ndarray) -> None:
-        sent.append((round(cell.time() / cell.tick) - start_tick, np.array(twist)))
+        sent.append((clock(), twist.copy()))
         command(twist)
 
     cell.command_cartesian_velocity = record  # type: ignore[method-assign]
@@ -78,7 +77,7 @@ def controlled(period_ms: int, trace: bool) -> tuple[float, float, float, list[t
     sim = cell.time() - t0
     robot.close()
     cell.close()
-    return wall, cpu, sim, sent
+    return wall, cpu, sim, [(round((t - t0) / cell.tick), twist) for t, twist in sent]
 
 
 def bare(period_ms: int, sim_seconds: float, sent: list[tuple[int, np.ndarray]]) -> tuple[float, float]:

@@ -88,7 +88,8 @@ def flange_twist(pose: np.ndarray, ref: np.ndarray, xc: np.ndarray) -> np.ndarra
 
 
 def rotate_twist(rot: np.ndarray, twist: np.ndarray) -> np.ndarray:
-    return (rot @ twist.reshape(2, 3).T).T.reshape(6)
+    """(rot·v, rot·ω), as the rows of one product (the same numbers as rot @ [v ω], fewer calls)."""
+    return (twist.reshape(2, 3) @ rot.T).reshape(6)
 
 
 def needs_ir(end: EndCond) -> bool:
@@ -113,6 +114,7 @@ class CompMove:
         self.sensor = sensor
         self.ref = ref
         self.target = target
+        self.target_pos, self.target_rot = target[:3, 3], target[:3, :3]  # views, sliced once
         self.end = end
         self.setpoint = setpoint.array()
         if sensor == Sensor.ForceSensor:
@@ -132,6 +134,7 @@ class CompMove:
         self.contact_gone = [
             max(CONTACT_GONE * abs(self.setpoint[i]), CONTACT_GONE_MIN) for i in self.contact_axes
         ]
+        self.contact_rows = list(zip(self.contact_axes, self.contact_need, self.contact_gone, strict=True))
         self.joint_low = robot.lower + JOINT_MARGIN
         self.joint_high = robot.upper - JOINT_MARGIN
         self.joint_low_list, self.joint_high_list = self.joint_low.tolist(), self.joint_high.tolist()
@@ -140,6 +143,9 @@ class CompMove:
         self.elapsed = 0.0
         self.twist = np.zeros(6)  # the flange twist commanded now (world axes, SI)
         self.accel = np.zeros(6)  # its change per second over the last tick
+        # set by run: the servo tick, the filter's gain per tick, the ALTER channel
+        self.tick = self.twist_gain = 0.0
+        self.command = robot.backend.command_cartesian_velocity
         tool = robot.force_reader.tool
         sensor = robot.sensor_in_flange_mm
         self.load_mass, self.load_com = tool.mass, tool.com
@@ -162,14 +168,17 @@ class CompMove:
     def run(self) -> Status:
         robot = self.robot
         ref, cms, to_flange = self.ref, robot.motion.cms, self.to_flange
-        period = robot.period_s
-        tick = robot.backend.tick
+        period, backend = robot.period_s, robot.backend
+        tick = backend.tick
         ticks = max(1, int(round(period / tick)))  # as Robot.end_period_interpolated steps
+        self.tick, self.twist_gain = tick, min(1.0, tick / TWIST_SMOOTHING)
+        self.command = backend.command_cartesian_velocity
         while True:
             sample = robot.begin_period("CompMove")
             if sample.stop is not None:
                 return sample.stop
-            pose = sample.flange @ ref  # compliance frame in the world, mm
+            # the compliance frame in the world, mm (the trace row has made it already if on)
+            pose = sample.pose if sample.pose is not None else sample.flange @ ref
             # cMs·Fs (the trace frame is the compliance frame), less the load's inertia
             fc = sample.frame_wrench - cms @ self.inertial_wrench(sample.flange)
             error = self.target_error(pose)
@@ -186,16 +195,15 @@ class CompMove:
             robot.steps += 1
             for _ in range(ticks):
                 self.ramp_twist(goal)
-                robot.backend.step(tick)
+                backend.step(tick)
             self.elapsed += period
 
     def ramp_twist(self, goal: np.ndarray) -> None:
         """One tick of the commanded twist's first-order filter toward goal."""
-        tick = self.robot.backend.tick
-        step = min(1.0, tick / TWIST_SMOOTHING) * (goal - self.twist)
+        step = self.twist_gain * (goal - self.twist)
         self.twist = self.twist + step
-        self.accel = step / tick  # the flange's commanded acceleration during this tick
-        self.robot.backend.command_cartesian_velocity(self.twist)
+        self.accel = step / self.tick  # the flange's commanded acceleration during this tick
+        self.command(self.twist)
 
     def inertial_wrench(self, flange_mm: np.ndarray) -> np.ndarray:
         """What the load's own acceleration adds to the reading (sensor frame), from the
@@ -216,10 +224,10 @@ class CompMove:
     def target_error(self, pose: np.ndarray) -> np.ndarray:
         """The target relative to the compliance frame: (x, y, z mm, rotation vector deg)."""
         rot_t = pose[:3, :3].T
-        position = rot_t @ (self.target[:3, 3] - pose[:3, 3])
+        position = rot_t @ (self.target_pos - pose[:3, 3])
         # the rotation taking the compliance frame to the target's, in the compliance frame's axes
-        turn = frames.rotation_vector(rot_t @ self.target[:3, :3]) / frames.DEG
-        return np.concatenate([position, turn])
+        turn = frames.rotation_vector_list(rot_t @ self.target_rot, frames.DEG)
+        return np.array(position.tolist() + turn)
 
     def velocity(self, fc: np.ndarray, error: np.ndarray, sample: Sample) -> np.ndarray:
         """Ẋc = Ẋd + ΔẊc in the compliance frame (mm/s, deg/s)."""
@@ -253,21 +261,32 @@ class CompMove:
         robot = self.robot
         if self.contact_axes:
             fcl = fc.tolist()
-            f = [abs(fcl[i]) for i in self.contact_axes]
-            if any(fi >= need for fi, need in zip(f, self.contact_need, strict=True)):
+            made, gone = False, True  # in plain loops: this runs every period
+            for i, need, low in self.contact_rows:
+                fi = abs(fcl[i])
+                made = made or fi >= need
+                gone = gone and fi < low
+            if made:
                 self.contact_made = True
-            if self.contact_made and all(fi < gone for fi, gone in zip(f, self.contact_gone, strict=True)):
+            if self.contact_made and gone:
                 self.gone_for += robot.period_s
                 if self.gone_for >= CONTACT_LOSS_TIME:
                     return Status.ContactLost, f"the contact force stayed near zero for {self.gone_for:.2f} s"
             else:
                 self.gone_for = 0.0
-        q = sample.q
         # in plain floats first: most periods are nowhere near a limit
-        limits = zip(q.tolist(), self.joint_low_list, self.joint_high_list, strict=True)
-        if any(qi < lo or qi > hi for qi, lo, hi in limits):
-            near = ((q < self.joint_low) & (sample.qd < 0.0)) | ((q > self.joint_high) & (sample.qd > 0.0))
-            if near.any():
-                j = int(np.argmax(near))
-                return Status.JointLimit, f"joint {j + 1} reached its limit at {np.degrees(q[j]):.1f} degrees"
+        for qi, lo, hi in zip(sample.q.tolist(), self.joint_low_list, self.joint_high_list, strict=True):
+            if qi < lo or qi > hi:
+                return self.joint_limit(sample)
+        return None
+
+    def joint_limit(self, sample: Sample) -> tuple[Status, str] | None:
+        """JointLimit when a joint past its margin is moving further toward its limit."""
+        q = sample.q
+        # this period's velocities (the run samples them only here; nothing has stepped since)
+        qd = sample.qd if sample.qd is not None else self.robot.backend.joint_velocities()
+        near = ((q < self.joint_low) & (qd < 0.0)) | ((q > self.joint_high) & (qd > 0.0))
+        if near.any():
+            j = int(np.argmax(near))
+            return Status.JointLimit, f"joint {j + 1} reached its limit at {np.degrees(q[j]):.1f} degrees"
         return None

@@ -98,7 +98,8 @@ def masked(matrix: np.ndarray, setpoint: np.ndarray) -> tuple[np.ndarray, np.nda
 
 
 def clamp_correction(dx: np.ndarray) -> np.ndarray:
-    v2, w2 = float(np.dot(dx[:3], dx[:3])), float(np.dot(dx[3:], dx[3:]))
+    v, w = dx[:3], dx[3:]
+    v2, w2 = float(np.dot(v, v)), float(np.dot(w, w))
     if v2 <= MAX_CORR_V * MAX_CORR_V and w2 <= MAX_CORR_W * MAX_CORR_W:
         return dx
     out = dx.copy()
@@ -116,10 +117,12 @@ def nominal_velocity(error: np.ndarray, compliant: np.ndarray, speed: float) -> 
     ``error`` is the target relative to the compliance frame: (x, y, z mm, rotation
     vector deg), in compliance-frame axes."""
     free = np.where(compliant, 0.0, error)
-    dist = float(np.dot(free[:3], free[:3])) ** 0.5
+    move = free[:3]
+    dist = float(np.dot(move, move)) ** 0.5
     time_to_go = max(dist / speed, SETTLE_TIME) if speed > 0 else SETTLE_TIME
     vel = free / time_to_go
-    w = float(np.dot(vel[3:], vel[3:])) ** 0.5
+    turn = vel[3:]
+    w = float(np.dot(turn, turn)) ** 0.5
     if w > MAX_NOMINAL_W:
-        vel[3:] *= MAX_NOMINAL_W / w
+        turn *= MAX_NOMINAL_W / w
     return vel

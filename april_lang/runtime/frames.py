@@ -51,16 +51,17 @@ def trans(x: float, y: float, z: float, rx: float = 0.0, ry: float = 0.0, rz: fl
 
 def rpy_of(rot: np.ndarray) -> tuple[float, float, float]:
     """(rx, ry, rz) in degrees with rot = Rz(rz)·Ry(ry)·Rx(rx); rz = 0 at gimbal lock."""
-    cy = math.hypot(rot[0, 0], rot[1, 0])
-    ry = math.atan2(-rot[2, 0], cy)
+    (r00, r01, _), (r10, r11, _), (r20, r21, r22) = rot[:3, :3].tolist()  # floats: every trace row
+    cy = math.hypot(r00, r10)
+    ry = math.atan2(-r20, cy)
     if cy > GIMBAL_EPS:
-        rx = math.atan2(rot[2, 1], rot[2, 2])
-        rz = math.atan2(rot[1, 0], rot[0, 0])
+        rx = math.atan2(r21, r22)
+        rz = math.atan2(r10, r00)
     else:
         # ry = ±90°: R = [[0, ±sin(rx∓rz)...]]; with rz = 0 the first row is (0, ±sin rx, ±cos rx).
         rz = 0.0
         sign = 1.0 if ry > 0 else -1.0
-        rx = math.atan2(sign * rot[0, 1], rot[1, 1])
+        rx = math.atan2(sign * r01, r11)
     return rx / DEG, ry / DEG, rz / DEG
 
 
@@ -80,7 +81,8 @@ def rotz(deg: float) -> np.ndarray:
 def decompose(f: np.ndarray) -> tuple[float, float, float, float, float, float]:
     """The inverse of trans: (x, y, z, rx, ry, rz), mm and degrees."""
     rx, ry, rz = rpy_of(f[:3, :3])
-    return float(f[0, 3]), float(f[1, 3]), float(f[2, 3]), rx, ry, rz
+    x, y, z = f[:3, 3].tolist()
+    return x, y, z, rx, ry, rz
 
 
 def null() -> np.ndarray:
@@ -173,21 +175,27 @@ def shift_twist_point(twist: np.ndarray, offset: np.ndarray) -> np.ndarray:
 
 def rotation_vector(rot: np.ndarray) -> np.ndarray:
     """Axis·angle (radians) of a rotation matrix."""
-    # in plain floats (this runs every control period; the same IEEE operations as numpy's)
+    return np.array(rotation_vector_list(rot))
+
+
+def rotation_vector_list(rot: np.ndarray, scale: float = 1.0) -> list[float]:
+    """rotation_vector as three floats, each divided by ``scale`` (1/DEG: degrees). In plain
+    floats, the same IEEE operations as numpy's: this runs every control period."""
     (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rot.tolist()
     cos_a = max(-1.0, min(1.0, (r00 + r11 + r22 - 1.0) / 2.0))
     angle = math.acos(cos_a)
     a0, a1, a2 = r21 - r12, r02 - r20, r10 - r01
     if angle < 1e-9:
-        return np.array([a0 / 2.0, a1 / 2.0, a2 / 2.0])
-    if math.pi - angle < 1e-6:
+        v = [a0 / 2.0, a1 / 2.0, a2 / 2.0]
+    elif math.pi - angle < 1e-6:
         # near 180°: the axis from the symmetric part
         m = (rot + np.eye(3)) / 2.0
         k = int(np.argmax(np.diag(m)))
-        ax = m[:, k] / math.sqrt(max(m[k, k], 1e-12))
-        return ax * angle
-    scale = angle / (2.0 * math.sin(angle))
-    return np.array([a0 * scale, a1 * scale, a2 * scale])
+        v = (m[:, k] / math.sqrt(max(m[k, k], 1e-12)) * angle).tolist()
+    else:
+        f = angle / (2.0 * math.sin(angle))
+        v = [a0 * f, a1 * f, a2 * f]
+    return v if scale == 1.0 else [x / scale for x in v]
 
 
 def rotation_from_vector(v: np.ndarray) -> np.ndarray:

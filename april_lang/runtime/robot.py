@@ -60,13 +60,14 @@ class Sample:
 
     t: float
     q: np.ndarray  # rad
-    qd: np.ndarray  # rad/s
+    qd: np.ndarray | None  # rad/s; None when the motion did not ask (MotionContext.sample_qd)
     flange: np.ndarray  # 4×4, mm
     wrench: np.ndarray  # sensor frame, gravity-compensated and tared, N / N·m
     ir: np.ndarray | None  # mm (NO_ECHO where nothing), None when not sampled
     us: float | None  # mm (NO_ECHO), None when not sampled
     frame_wrench: np.ndarray | None = None  # the wrench in the motion's trace frame (begin_period)
     stop: Status | None = None  # set when a tolerated safety stop ended the motion here
+    pose: np.ndarray | None = None  # flange @ the trace frame, once write_row has made it
 
 
 @dataclass
@@ -77,6 +78,9 @@ class MotionContext:
     frame: np.ndarray  # the trace frame relative to the flange, mm (compliance frame, else the tool)
     sample_prox: bool  # sample the IR sensors and the ultrasound each period
     cms: np.ndarray  # 6×6: sensor-frame wrench -> trace frame
+    # sample the joint velocities each period (CompMove reads them itself, near a limit only:
+    # a backend read saved per period)
+    sample_qd: bool = True
     # the Robot's force_cms when cms equals it (the compliance frame is the ForceRef): the
     # period's force is then its trace-frame wrench too, one product fewer per period
     same_as_force: np.ndarray | None = None
@@ -153,7 +157,7 @@ class Robot:
             self.flush()
             raise RuntimeFault(f"the run reached the --max-steps limit of {self.max_steps} control periods")
         motion = self.motion
-        sample = self.sample(motion.sample_prox or self.trace_sensors)
+        sample = self.sample(motion.sample_prox or self.trace_sensors, motion.sample_qd)
         force = self.force_cms @ sample.wrench
         same = motion.same_as_force is not None and motion.same_as_force is self.force_cms
         sample.frame_wrench = force if same else motion.cms @ sample.wrench
@@ -180,7 +184,7 @@ class Robot:
             command_at(t0 + k * tick)
             self.backend.step(tick)
 
-    def sample(self, with_prox: bool) -> Sample:
+    def sample(self, with_prox: bool, with_qd: bool = True) -> Sample:
         b = self.backend
         flange_m = b.flange_pose()
         wrench = self.force_reader.compensated(b.read_force(), flange_m)
@@ -191,7 +195,8 @@ class Robot:
             us = NO_ECHO if u is None else u * 1000.0
         flange = flange_m.copy()  # frames.from_si, without its checks: this runs every period
         flange[:3, 3] /= frames.MM
-        return Sample(b.time(), b.joint_positions(), b.joint_velocities(), flange, wrench, ir, us)
+        qd = b.joint_velocities() if with_qd else None
+        return Sample(b.time(), b.joint_positions(), qd, flange, wrench, ir, us)
 
     def wrench_to(self, frame_in_flange: np.ndarray) -> np.ndarray:
         """cMs: the 6×6 taking a sensor-frame wrench to a frame fixed to the flange (mm)."""
@@ -200,12 +205,13 @@ class Robot:
     def context(self, name: str, frame: np.ndarray, sample_prox: bool) -> MotionContext:
         cms = self.wrench_to(frame)
         same = self.force_cms if np.array_equal(cms, self.force_cms) else None
-        return MotionContext(name, frame, sample_prox, cms, same)
+        return MotionContext(name, frame, sample_prox, cms, True, same)
 
     def write_row(self, sample: Sample, name: str, status: str) -> None:
         if self.trace is None:
             return
-        pose = frames.decompose(sample.flange @ self.motion.frame)
+        sample.pose = sample.flange @ self.motion.frame
+        pose = frames.decompose(sample.pose)
         wrench = sample.frame_wrench if sample.frame_wrench is not None else self.motion.cms @ sample.wrench
         self.trace.row(
             sample.t, pose, wrench, sample.ir, sample.us, name, self.source_line, status, np.degrees(sample.q)
@@ -273,9 +279,12 @@ class Robot:
             self.refused_message = result.message
         return result.q
 
-    def run_motion(self, name: str, frame: np.ndarray, sample_prox: bool, body) -> Status:
+    def run_motion(
+        self, name: str, frame: np.ndarray, sample_prox: bool, body, sample_qd: bool = True
+    ) -> Status:
         """Run one motion; its Status becomes Status()."""
         self.motion = self.context(name, frame, sample_prox)
+        self.motion.sample_qd = sample_qd
         self.prev_force = None
         try:
             status = body()
@@ -419,7 +428,7 @@ class Robot:
         if self.trace is not None:
             self.trace.setpoint = setpoint  # the trace's setpoint columns
         try:
-            return self.run_motion("CompMove", move.ref, prox, move.run)
+            return self.run_motion("CompMove", move.ref, prox, move.run, sample_qd=False)
         finally:
             if self.trace is not None:
                 self.trace.setpoint = None

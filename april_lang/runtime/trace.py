@@ -36,6 +36,10 @@ COLUMNS = (
 )
 
 
+_HEAD = "%.4f," + "%.3f," * 6 + "%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,"  # t, the pose, the wrench
+_TAIL = ",%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,"  # q1..q6, then the setpoint cells
+
+
 def _distance(d: float) -> str:
     return "" if d >= NO_ECHO else f"{d:.3f}"
 
@@ -58,6 +62,8 @@ class Trace:
         self.copy: TextIO | None = None  # a second file the rows also go to (copy_to)
         self.pending: tuple[str, str, str] | None = None  # the last row, whose status may still be set
         self.setpoint: Force | Distances | None = None  # the runtime sets it while a CompMove runs
+        self._setpoint_of_cells: Force | Distances | None = None  # the setpoint _setpoint_cells shows
+        self._setpoint_cells = _setpoint_cells(None)
 
     def row(
         self,
@@ -73,18 +79,14 @@ class Trace:
     ) -> None:
         if self.file is None:
             return
-        ir_cells = ",".join(_distance(d) for d in ir) if ir is not None else ",,,,,"
+        ir_cells = ",".join(_distance(d) for d in ir.tolist()) if ir is not None else ",,,,,"
         us_cell = "" if us is None else _distance(us)
         self._write_pending()
-        head = (
-            f"{t:.4f},{pose[0]:.3f},{pose[1]:.3f},{pose[2]:.3f},{pose[3]:.3f},{pose[4]:.3f},{pose[5]:.3f},"
-            f"{wrench[0]:.3f},{wrench[1]:.3f},{wrench[2]:.3f},{wrench[3]:.4f},{wrench[4]:.4f},{wrench[5]:.4f},"
-            f"{ir_cells},{us_cell},{motion},{line},"
-        )
-        tail = (
-            f",{q_deg[0]:.3f},{q_deg[1]:.3f},{q_deg[2]:.3f},{q_deg[3]:.3f},{q_deg[4]:.3f},{q_deg[5]:.3f},"
-            f"{_setpoint_cells(self.setpoint)}\n"
-        )
+        if self.setpoint is not self._setpoint_of_cells:  # constant during a motion: made once
+            self._setpoint_of_cells, self._setpoint_cells = self.setpoint, _setpoint_cells(self.setpoint)
+        # one %-format per part, on floats (numpy scalars format slower)
+        head = _HEAD % (t, *pose, *wrench.tolist()) + f"{ir_cells},{us_cell},{motion},{line},"
+        tail = _TAIL % tuple(q_deg.tolist()) + self._setpoint_cells + "\n"
         self.pending = (head, status, tail)
 
     def mark_status(self, status: str) -> None:

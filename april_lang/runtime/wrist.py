@@ -31,6 +31,7 @@ class ForceReader:
     def __init__(self, backend: RobotBackend):
         self.backend = backend
         self.sensor_in_flange = backend.sensor_frame()
+        self.sensor_rot = self.sensor_in_flange[:3, :3]  # a view, sliced once
         self.tool = backend.equipped()
         self.bias = np.zeros(6)
         self._weight_tool: ToolInfo | None = None  # the tool _weight and _com were made for
@@ -48,7 +49,7 @@ class ForceReader:
             self._com = [float(c) for c in self.tool.com]
         # load_wrench in plain floats: the same IEEE operations, a fraction of numpy's call cost
         w = self._weight
-        r20, r21, r22 = (flange[:3, :3] @ self.sensor_in_flange[:3, :3])[2].tolist()
+        r20, r21, r22 = (flange[:3, :3] @ self.sensor_rot)[2].tolist()
         f0, f1, f2 = w * r20, w * r21, w * r22
         c0, c1, c2 = self._com
         load = np.array([f0, f1, f2, c1 * f2 - c2 * f1, c2 * f0 - c0 * f2, c0 * f1 - c1 * f0])
