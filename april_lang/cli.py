@@ -112,6 +112,8 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO, stdin: TextIO) -
     options = RunOptions(
         args.trace, args.plot, args.snapshot, args.gui, args.period, args.seed, args.max_steps
     )
+    if args.gui:
+        out = stdout_apart_from_pybullet(out)
     output = Output(out)
     ctx = make_context(output, stdin, options)
     status = EXIT_OK
@@ -129,6 +131,21 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO, stdin: TextIO) -
         output.flush()
         finish_robot(ctx, err)
     return status
+
+
+def stdout_apart_from_pybullet(out: TextIO) -> TextIO:
+    """pybullet's GUI prints its own chatter with the C library's printf on file descriptor 1,
+    which would mix with the program's output: point descriptor 1 at /dev/null and give the
+    program a stream on a duplicate of the real standard output."""
+    if out is not sys.stdout:
+        return out
+    out.flush()
+    real = os.dup(1)
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    os.dup2(devnull, 1)
+    os.close(devnull)
+    sys.stdout = open(real, "w", encoding=out.encoding or "utf-8", errors="replace")  # noqa: SIM115
+    return sys.stdout
 
 
 def finish_robot(ctx: object, err: TextIO) -> None:
