@@ -542,17 +542,30 @@ class Compiler:
         if T.base_of(dst) is T.BOOLEAN:
             self.emit("TO_BOOL", pos=pos)
 
+    def load_for_update(self, target: A.Expr) -> VarSym | None:
+        """The first half of a read-modify-write (INC, DEC, INCL, EXCL): load the target's value,
+        keeping its reference on the stack when it is not a simple variable. Returns the
+        simple variable, or None."""
+        simple = self.simple_var(target)
+        if simple is not None:
+            self.load_var(simple)
+        else:
+            self.reference(target)
+            self.emit("DUP2")
+            self.emit("LOAD_REF")
+        return simple
+
+    def store_after_update(self, simple: VarSym | None, pos: A.Pos) -> None:
+        if simple is not None:
+            self.store_var(simple)
+        else:
+            self.emit("STORE_REF", pos=pos)
+
     def std_call(self, node: A.Node, name: str, args: list[A.Expr]) -> None:
         pos = node.pos
         if name in ("INC", "DEC"):
             target = args[0]
-            simple = self.simple_var(target)
-            if simple is not None:
-                self.load_var(simple)
-            else:
-                self.reference(target)
-                self.emit("DUP2")
-                self.emit("LOAD_REF")
+            simple = self.load_for_update(target)
             if len(args) == 2:
                 self.expr(args[1])
             else:
@@ -564,27 +577,15 @@ class Compiler:
             lo, hi = range_of(t)
             if lo is not None and (isinstance(t, T.Subrange) or kind == "U"):
                 self.emit("CHECK", lo, hi, pos=pos)
-            if simple is not None:
-                self.store_var(simple)
-            else:
-                self.emit("STORE_REF", pos=pos)
+            self.store_after_update(simple, pos)
             return
         if name in ("INCL", "EXCL"):
             target = args[0]
             st = T.base_of(target.type)
-            simple = self.simple_var(target)
-            if simple is not None:
-                self.load_var(simple)
-            else:
-                self.reference(target)
-                self.emit("DUP2")
-                self.emit("LOAD_REF")
+            simple = self.load_for_update(target)
             self.expr(args[1])
             self.emit(name, st.lo, st.hi, pos=args[1].pos)
-            if simple is not None:
-                self.store_var(simple)
-            else:
-                self.emit("STORE_REF", pos=pos)
+            self.store_after_update(simple, pos)
             return
         if name in ("NEW", "DISPOSE"):
             simple = self.simple_var(args[0])

@@ -84,11 +84,9 @@ def run(example: Example, where: Path) -> subprocess.CompletedProcess[str]:
     )
 
 
-@pytest.fixture(scope="module")
-def results(
-    tmp_path_factory: pytest.TempPathFactory,
-) -> tuple[Path, dict[str, subprocess.CompletedProcess[str]]]:
-    where = tmp_path_factory.mktemp("tutorial")
+def prepare_workdir(where: Path) -> None:
+    """A directory where the pages' commands run as typed: programs/, an `april` on PATH and
+    every program the pages write out."""
     (where / "programs").symlink_to(ROOT / "programs")
     (where / "bin").mkdir()
     shim = where / "bin" / "april"
@@ -97,6 +95,14 @@ def results(
     for page in PAGES:
         for name, source in programs(page).items():
             (where / name).write_text(source, encoding="utf-8")
+
+
+@pytest.fixture(scope="module")
+def results(
+    tmp_path_factory: pytest.TempPathFactory,
+) -> tuple[Path, dict[str, subprocess.CompletedProcess[str]]]:
+    where = tmp_path_factory.mktemp("tutorial")
+    prepare_workdir(where)
     with ThreadPoolExecutor(max_workers=2) as pool:
         done = dict(zip([e.id for e in ALL], pool.map(lambda e: run(e, where), ALL), strict=True))
     return where, done
@@ -132,14 +138,8 @@ def update_pages() -> None:
 
     with tempfile.TemporaryDirectory() as tmp:
         where = Path(tmp)
-        (where / "programs").symlink_to(ROOT / "programs")
-        (where / "bin").mkdir()
-        shim = where / "bin" / "april"
-        shim.write_text(f'#!/bin/sh\nexec "{sys.executable}" -m april_lang "$@"\n')
-        shim.chmod(0o755)
+        prepare_workdir(where)
         for page in PAGES:
-            for name, source in programs(page).items():
-                (where / name).write_text(source, encoding="utf-8")
 
             def fresh(m: re.Match[str]) -> str:
                 if m.group(1) != "sh":
