@@ -61,14 +61,14 @@ def make_parser() -> Parser:
 def add_cell_options(p: argparse.ArgumentParser) -> None:
     """The options of the simulated cell, shared by `run` and `repl`."""
     p.add_argument("--gui", action="store_true")
-    p.add_argument("--period", metavar="MS", type=float, default=28.0)
+    p.add_argument("--period", metavar="MS", type=int, default=28)
     p.add_argument("--seed", metavar="N", type=int, default=0)
     p.add_argument("--max-steps", metavar="N", type=int, default=None)
 
 
 def check_cell_options(args: argparse.Namespace) -> None:
     if not 1 <= args.period <= 28:
-        raise UsageError(f"--period must be between 1 and 28 ms, found {args.period:g}")
+        raise UsageError(f"--period must be between 1 and 28 ms, found {args.period}")
     if args.max_steps is not None and args.max_steps < 1:
         raise UsageError(f"--max-steps must be a positive number, found {args.max_steps}")
     if args.gui and not os.environ.get("DISPLAY"):

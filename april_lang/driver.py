@@ -36,7 +36,7 @@ class RunOptions:
     plot: str | None = None
     snapshot: str | None = None
     gui: bool = False
-    period_ms: float = 28.0
+    period_ms: int = 28  # whole ms: the cell steps in 1 ms ticks
     seed: int = 0
     max_steps: int | None = None
 
@@ -125,26 +125,10 @@ def make_context(out: Output, stdin: TextIO, options: RunOptions | None = None) 
 
 
 def robot_factory(ctx: NativeContext, options: RunOptions) -> Any:
-    """How the robot runtime is started on first use: april_lang.runtime.make_robot(ctx, options)
-    when the runtime offers one, else the runtime's Robot on a fresh simulated cell."""
-    try:
-        from april_lang.runtime import make_robot  # type: ignore[attr-defined]
-    except ImportError:
-        make_robot = None
-    if make_robot is not None:
-        return lambda: make_robot(ctx, options)
-    return lambda: default_robot(options)
+    """How the robot runtime is started on first use (plain programs never start it)."""
+    from april_lang.runtime import make_robot
 
-
-def default_robot(options: RunOptions) -> Any:
-    from april_lang.runtime.robot import Robot
-    from sim.simcell import SimCell
-
-    period = int(options.period_ms) if float(options.period_ms).is_integer() else options.period_ms
-    backend = SimCell(seed=options.seed, gui=options.gui)
-    return Robot(
-        backend, period_ms=period, seed=options.seed, trace_path=options.trace, max_steps=options.max_steps
-    )
+    return lambda: make_robot(ctx, options)
 
 
 def run_program(prog: Program, ctx: NativeContext, tick: Any = None) -> None:

@@ -17,16 +17,13 @@ def make_robot(ctx: Any, options: Any) -> Any:
     from april_lang.runtime.robot import Robot
     from sim.simcell import SimCell
 
-    period = float(getattr(options, "period_ms", 28))
-    if period != int(period) or not 1 <= period <= 28:
-        raise RuntimeFault(f"--period must be a whole number of ms from 1 to 28, not {period:g}")
     try:
         cell = SimCell(seed=int(getattr(options, "seed", 0)), gui=bool(getattr(options, "gui", False)))
     except RuntimeError as e:
         raise RuntimeFault(str(e)) from None
     robot = Robot(
         cell,
-        period_ms=int(period),
+        period_ms=int(getattr(options, "period_ms", 28)),  # Robot checks 1..28
         seed=int(getattr(options, "seed", 0)),
         trace_path=getattr(options, "trace", None),
         max_steps=getattr(options, "max_steps", None),

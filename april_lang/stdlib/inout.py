@@ -109,24 +109,22 @@ def parse_whole(text: str, signed: bool) -> int | None:
     return -value if text[0] == "-" else value
 
 
-def ReadInt(ctx: NativeContext, x: Ref) -> None:
-    value = parse_whole(read_token(ctx), True)
+def read_whole(ctx: NativeContext, x: Ref, signed: bool) -> None:
+    """ReadInt / ReadCard: the next token as a whole number, wrapped to 32 bits as gm2 does;
+    Done tells whether the token was one."""
+    value = parse_whole(read_token(ctx), signed)
     st = state(ctx)
-    if value is None:
-        st["Done"] = False
-        return
-    x.set(((value + 2**31) % 2**32) - 2**31)
-    st["Done"] = True
+    st["Done"] = value is not None
+    if value is not None:
+        x.set(((value + 2**31) % 2**32) - 2**31 if signed else value % 2**32)
+
+
+def ReadInt(ctx: NativeContext, x: Ref) -> None:
+    read_whole(ctx, x, True)
 
 
 def ReadCard(ctx: NativeContext, x: Ref) -> None:
-    value = parse_whole(read_token(ctx), False)
-    st = state(ctx)
-    if value is None:
-        st["Done"] = False
-        return
-    x.set(value % 2**32)
-    st["Done"] = True
+    read_whole(ctx, x, False)
 
 
 def Write(ctx: NativeContext, ch: str) -> None:
