@@ -5,7 +5,8 @@ for each tick's joint velocity  q̇ = kp·(q* − q)/tick + q̇*  as a constrain
 joint torque bounded by the PUMA's torque limits. That holds a pose under gravity with
 no steady error (the constraint supplies the gravity torque) and tracks a moving
 set-point q* with a lag of about tick/kp. The Cartesian (ALTER) channel integrates
-q̇* = J⁺·twist (damped least squares) into the set-point every tick.
+q̇* = J⁺·twist (damped least squares) into the set-point every tick; J⁺ itself is made
+again only every ALTER_REFRESH ticks or after ALTER_DRIFT of set-point motion (see there).
 """
 
 from __future__ import annotations
@@ -27,6 +28,13 @@ _ZEROS = [0.0] * 6
 # command nearer than this at the speed limits is a trajectory sample, not a move
 EXTRAPOLATION = 0.05
 DLS_DAMPING = 0.01  # λ of the damped least squares, m (λ² added to J·Jᵀ)
+# The ALTER channel's J⁺ = Jᵀ(J·Jᵀ + λ²I)⁻¹ is kept for up to ALTER_REFRESH ticks, and made
+# again sooner once any joint of the set-point has moved ALTER_DRIFT from where it was made:
+# J⁺ changes by ~1e-4 of itself over that (about 1/λ per rad near the wrist singularity, so
+# still < 1 %), a twist error of ~1 µm/s at 10 mm/s. Making it (pybullet's Jacobian and a 6×6
+# solve) was three quarters of a contact tick's servo cost; the MK-II's ALTER ran at 28 ms.
+ALTER_REFRESH = 8  # ticks
+ALTER_DRIFT = 1e-4  # rad
 
 
 def dh_frames(q: np.ndarray) -> np.ndarray:
@@ -63,6 +71,7 @@ def jacobian(q: np.ndarray) -> np.ndarray:
 
 
 _INV_VELOCITY_LIMIT = 1.0 / P.VELOCITY_LIMIT
+_INV_VELOCITY_LIMITS = _INV_VELOCITY_LIMIT.tolist()
 
 
 def dls_joint_velocity(j: np.ndarray, twist: np.ndarray, damping: float = DLS_DAMPING) -> np.ndarray:
@@ -70,6 +79,13 @@ def dls_joint_velocity(j: np.ndarray, twist: np.ndarray, damping: float = DLS_DA
     a = j @ j.T
     a.flat[::7] += damping * damping  # + λ²·I, on the diagonal in place (one numpy call, not two)
     return j.T @ np.linalg.solve(a, twist)
+
+
+def dls_matrix(j: np.ndarray, damping: float = DLS_DAMPING) -> np.ndarray:
+    """J⁺ = Jᵀ·(J·Jᵀ + λ²·I)⁻¹ (6×6), so that dls_joint_velocity(j, twist) = J⁺·twist."""
+    a = j @ j.T
+    a.flat[::7] += damping * damping
+    return np.linalg.solve(a, j).T  # (A⁻¹·J)ᵀ = Jᵀ·A⁻¹, A being symmetric
 
 
 def scale_to_limits(qd: np.ndarray) -> np.ndarray:
@@ -128,6 +144,13 @@ class JointServo:
         self.moving = False  # the rate limiter is still on its way to the goal
         self.extrapolating = 0  # ticks left to move the set-point on at target_velocity
         self.twist: np.ndarray | None = None
+        self._alter = np.zeros((6, 6))  # J⁺ of the ALTER channel
+        self._alter_age = ALTER_REFRESH  # ticks since J⁺ was made: it is due now
+        self._alter_drift = 0.0  # rad, at most, any joint of the set-point has moved since
+        self._alter_velocity: np.ndarray | None = None  # J⁺·twist within the limits, while both hold
+        self._alter_velocities: list[float] = _ZEROS  # the same as plain floats
+        self._alter_step = np.zeros(6)  # that times the tick
+        self._alter_stride = 0.0  # and its largest component
         self._path_speed = 0.0  # rad/s along the straight path of a rate-limited move
         self._kp = [SERVO_KP] * 6
         self._kd = [SERVO_KD] * 6
@@ -136,6 +159,7 @@ class JointServo:
 
     def command(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
         self.twist = None
+        self._alter_age = ALTER_REFRESH  # the set-point leaves the ALTER channel: J⁺ is made anew
         self.goal = np.clip(np.asarray(q, dtype=float), P.LOWER, P.UPPER)
         velocity = np.zeros(6) if qd is None else scale_to_limits(np.asarray(qd, dtype=float))
         if float((np.abs(self.goal - self.target) * _INV_VELOCITY_LIMIT).max()) <= EXTRAPOLATION:
@@ -150,15 +174,13 @@ class JointServo:
     def command_twist(self, twist: np.ndarray) -> None:
         self.twist = np.asarray(twist, dtype=float).copy()
         self.moving, self.extrapolating = False, 0
+        self._alter_velocity = None
 
     def tick_update(self) -> None:
         """Once per servo tick: integrate the Cartesian command into the set-point, or move
         the set-point on toward a joint goal or along the last commanded velocity."""
         if self.twist is not None:
-            qd = scale_to_limits(dls_joint_velocity(self._jacobian_at_target(), self.twist))
-            self.target = _within_limits(self.target + qd * self.tick)
-            self.target_velocity = qd
-            self._send()
+            self._alter_tick()
         elif self.moving:
             self._approach_goal()
         elif self.extrapolating > 0:
@@ -168,6 +190,27 @@ class JointServo:
             else:
                 self.target = _within_limits(self.target + self.target_velocity * self.tick)
             self._send()
+
+    def _alter_tick(self) -> None:
+        """One tick of the ALTER channel: q̇* = J⁺·twist (within the speed limits) into the
+        set-point; J⁺ made again when due (ALTER_REFRESH, ALTER_DRIFT), q̇* when J⁺ or the
+        twist changed (plain floats on the six numbers: numpy's per-call cost dominates)."""
+        if self._alter_age >= ALTER_REFRESH or self._alter_drift > ALTER_DRIFT:
+            self._alter = dls_matrix(self._jacobian(self.target.tolist()))
+            self._alter_age, self._alter_drift, self._alter_velocity = 0, 0.0, None
+        self._alter_age += 1
+        if self._alter_velocity is None:
+            qd = (self._alter @ self.twist).tolist()
+            worst = max([abs(v) * k for v, k in zip(qd, _INV_VELOCITY_LIMITS, strict=True)])
+            if worst > 1.0:  # scale_to_limits
+                qd = [v / worst for v in qd]
+            self._alter_velocity, self._alter_velocities = np.array(qd), qd
+            self._alter_step = self._alter_velocity * self.tick
+            self._alter_stride = max(map(abs, qd)) * self.tick  # the most any joint moves a tick
+        self._alter_drift += self._alter_stride  # a bound on how far the set-point is from J⁺'s
+        self.target = _within_limits(self.target + self._alter_step)
+        self.target_velocity = self._alter_velocity
+        self._send(self._alter_velocities)
 
     def _approach_goal(self) -> None:
         """One tick of a straight joint-space move to the goal, at the speed and
@@ -193,20 +236,23 @@ class JointServo:
 
     def _jacobian_at_target(self) -> np.ndarray:
         """J at the set-point, from pybullet's inverse-dynamics tree: the same numbers as
-        jacobian() (tests check it) at a fifth of the cost, which matters every tick."""
-        q = self.target.tolist()
+        jacobian() (tests check it) at a fifth of the cost."""
+        return self._jacobian(self.target.tolist())
+
+    def _jacobian(self, q: list[float]) -> np.ndarray:
         lin, ang = pb.calculateJacobian(
             self.body, self.flange_link, [0.0, 0.0, 0.0], q, _ZEROS, _ZEROS, physicsClientId=self.client
         )
         return np.array(lin + ang)
 
-    def _send(self) -> None:
+    def _send(self, velocities: list[float] | None = None) -> None:
+        """The set-point to the motors; `velocities`: target_velocity as plain floats, if at hand."""
         pb.setJointMotorControlArray(
             self.body,
             self.joints,
             pb.POSITION_CONTROL,
             targetPositions=self.target.tolist(),
-            targetVelocities=self.target_velocity.tolist(),
+            targetVelocities=self.target_velocity.tolist() if velocities is None else velocities,
             forces=self._forces,
             positionGains=self._kp,
             velocityGains=self._kd,

@@ -2,8 +2,8 @@
 
 World frame: the robot's base (DH frame 0) at the origin, +Z up, +X in front of the robot.
 Every object is a static box (or a few) with the same geometry in three places: the
-pybullet body (for the IR and ultrasonic rays and the pictures), the contact element's
-obstacle list (sim/contact.py) and the named frames of the world model.
+pybullet bodies, one per material (for the IR and ultrasonic rays and the pictures), the
+contact element's obstacle list (sim/contact.py) and the named frames of the world model.
 """
 
 from __future__ import annotations
@@ -78,6 +78,7 @@ class Cell:
     objects: dict[str, np.ndarray] = field(default_factory=dict)
     boxes: list[Box] = field(default_factory=list)
     materials: dict[tuple[int, int], str] = field(default_factory=dict)
+    box_materials: list[str | None] = field(default_factory=list)  # of each of boxes
 
     def material_of(self, body: int, link: int) -> str | None:
         """The surface material of a pybullet body/link, None for what is not in the cell
@@ -85,25 +86,42 @@ class Cell:
         return self.materials.get((body, link))
 
 
-def _add_box(client: int, cell: Cell, name: str, pose: np.ndarray, size, material: str | None) -> int:
-    half = np.asarray(size, dtype=float) / 2
-    quat = _quaternion(pose[:3, :3])
-    col = pb.createCollisionShape(pb.GEOM_BOX, halfExtents=list(half), physicsClientId=client)
-    vis = pb.createVisualShape(
-        pb.GEOM_BOX, halfExtents=list(half), rgbaColor=RGBA[material], physicsClientId=client
-    )
-    body = pb.createMultiBody(
-        baseMass=0.0,
-        baseCollisionShapeIndex=col,
-        baseVisualShapeIndex=vis,
-        basePosition=list(pose[:3, 3]),
-        baseOrientation=quat,
-        physicsClientId=client,
-    )
-    cell.boxes.append(Box(name, pose.copy(), half))
-    if material is not None:
-        cell.materials[(body, -1)] = material
-    return body
+def _add_box(cell: Cell, name: str, pose: np.ndarray, size, material: str | None) -> None:
+    """A box of the cell: an obstacle now, a part of its material's body in _make_bodies."""
+    cell.boxes.append(Box(name, pose.copy(), np.asarray(size, dtype=float) / 2))
+    cell.box_materials.append(material)
+
+
+def _make_bodies(client: int, cell: Cell) -> None:
+    """One static pybullet body per material (the floor, of none, too), each a compound of
+    its boxes: every body costs pybullet's step about 0.25 µs a tick, whether or not anything
+    touches it (a box each made stepping a quarter slower), and the rays see a material per
+    body all the same."""
+    for material in dict.fromkeys(cell.box_materials):  # in order of first appearance
+        boxes = [b for b, m in zip(cell.boxes, cell.box_materials, strict=True) if m == material]
+        half = [b.half_extents.tolist() for b in boxes]
+        where = [b.pose[:3, 3].tolist() for b in boxes]
+        turn = [_quaternion(b.pose[:3, :3]) for b in boxes]
+        col = pb.createCollisionShapeArray(
+            [pb.GEOM_BOX] * len(boxes),
+            halfExtents=half,
+            collisionFramePositions=where,
+            collisionFrameOrientations=turn,
+            physicsClientId=client,
+        )
+        vis = pb.createVisualShapeArray(
+            [pb.GEOM_BOX] * len(boxes),
+            halfExtents=half,
+            rgbaColors=[RGBA[material]] * len(boxes),
+            visualFramePositions=where,
+            visualFrameOrientations=turn,
+            physicsClientId=client,
+        )
+        body = pb.createMultiBody(
+            baseMass=0.0, baseCollisionShapeIndex=col, baseVisualShapeIndex=vis, physicsClientId=client
+        )
+        if material is not None:
+            cell.materials[(body, -1)] = material
 
 
 def _quaternion(r: np.ndarray) -> list[float]:
@@ -115,16 +133,16 @@ def _quaternion(r: np.ndarray) -> list[float]:
 def _build_table(client: int, cell: Cell) -> None:
     cx, cy = TABLE_CENTER
     sx, sy, th = TABLE_SIZE
-    _add_box(client, cell, "table_top", frame((cx, cy, TABLE_TOP - th / 2)), TABLE_SIZE, "wood")
+    _add_box(cell, "table_top", frame((cx, cy, TABLE_TOP - th / 2)), TABLE_SIZE, "wood")
     leg = 0.05
     for dx in (-1, 1):
         for dy in (-1, 1):
             x, y = cx + dx * (sx / 2 - leg), cy + dy * (sy / 2 - leg)
             h = TABLE_TOP - th
-            _add_box(client, cell, "table_leg", frame((x, y, h / 2)), (leg, leg, h), "wood")
+            _add_box(cell, "table_leg", frame((x, y, h / 2)), (leg, leg, h), "wood")
     cell.objects["table"] = frame((cx, cy, TABLE_TOP))
     floor = frame((0.5, 0.0, -0.01))
-    _add_box(client, cell, "floor", floor, (4.0, 4.0, 0.02), None)
+    _add_box(cell, "floor", floor, (4.0, 4.0, 0.02), None)
 
 
 def _build_contour(client: int, cell: Cell) -> None:
@@ -133,9 +151,9 @@ def _build_contour(client: int, cell: Cell) -> None:
     y0, y1, y2, y3, y4, y5 = PROFILE_Y
     w, rise, base = CONTOUR_WIDTH, CONTOUR_RISE, CONTOUR_BASE
     slab = frame((ox, oy + y5 / 2, z0 - base / 2))
-    _add_box(client, cell, "contour_base", slab, (w, y5, base), "aluminium")
+    _add_box(cell, "contour_base", slab, (w, y5, base), "aluminium")
     top = frame((ox, oy + (y2 + y3) / 2, z0 + rise / 2))
-    _add_box(client, cell, "contour_top", top, (w, y3 - y2, rise), "aluminium")
+    _add_box(cell, "contour_top", top, (w, y3 - y2, rise), "aluminium")
     # Each slope is a box turned about x whose upper face is the slope; its lower edges
     # are buried in the slab and the top block.
     thickness = 0.020
@@ -145,7 +163,7 @@ def _build_contour(client: int, cell: Cell) -> None:
         normal = pose[:3, 2]
         mid = np.array([ox, oy + (ya + yb) / 2, z0 + rise / 2]) - normal * thickness / 2
         pose[:3, 3] = mid
-        _add_box(client, cell, "contour_slope", pose, (w, length, thickness), "aluminium")
+        _add_box(cell, "contour_slope", pose, (w, length, thickness), "aluminium")
     cell.objects["contour"] = frame((ox, oy, z0))
 
 
@@ -164,9 +182,7 @@ def _build_plate(client: int, cell: Cell) -> None:
         (hx - a, hx + a, hy + a, y_hi),
     )
     for xa, xb, ya, yb in pieces:
-        _add_box(
-            client, cell, "plate", frame(((xa + xb) / 2, (ya + yb) / 2, zc)), (xb - xa, yb - ya, th), "steel"
-        )
+        _add_box(cell, "plate", frame(((xa + xb) / 2, (ya + yb) / 2, zc)), (xb - xa, yb - ya, th), "steel")
     cell.objects["plate"] = frame((px, py, TABLE_TOP + th))
     cell.objects["hole"] = frame((hx, hy, TABLE_TOP + th))
 
@@ -174,7 +190,7 @@ def _build_plate(client: int, cell: Cell) -> None:
 def _build_samples(client: int, cell: Cell) -> None:
     th = SAMPLE_SIZE[2]
     for material, (x, y) in SAMPLES:
-        _add_box(client, cell, f"sample_{material}", frame((x, y, TABLE_TOP + th / 2)), SAMPLE_SIZE, material)
+        _add_box(cell, f"sample_{material}", frame((x, y, TABLE_TOP + th / 2)), SAMPLE_SIZE, material)
         cell.objects[f"sample_{material}"] = frame((x, y, TABLE_TOP + th))
 
 
@@ -185,4 +201,5 @@ def build_cell(client: int) -> Cell:
     _build_contour(client, cell)
     _build_plate(client, cell)
     _build_samples(client, cell)
+    _make_bodies(client, cell)
     return cell

@@ -12,6 +12,13 @@ designed against (see docs/workcell.md).
 Per sphere, the depth is that into the union of the boxes (the deepest box), so a sphere
 rolling over an edge between two boxes of the contour feels one surface, not two.
 Spheres add up: a peg in a hole touching two walls gets two forces.
+
+Three phases find the touches. Broad: every NEAR_REFRESH ticks, the boxes within the
+tool's reach (plus NEAR_MARGIN of travel). Mid: the sphere–box pairs of those boxes less
+than PAIR_MARGIN apart, made again once the tool has moved PAIR_MARGIN (a bound on how far
+any sphere has gone) or the near boxes changed. Narrow: every tick, those few pairs'
+depths in plain floats. Each phase only leaves out what provably cannot touch, so the
+touches are those of testing every sphere against every box.
 """
 
 from __future__ import annotations
@@ -31,6 +38,10 @@ FRICTION_SMOOTHING = 1e-3  # m/s: below this sliding speed friction fades in lin
 APEX_RADIUS = 1e-4  # m: the sharp peg's point
 NEAR_REFRESH = 8  # ticks between broad-phase refreshes
 NEAR_MARGIN = 0.03  # m the tool may travel between refreshes (the PUMA's tool moves < 2 m/s)
+# m: the mid phase keeps the sphere–box pairs closer than this. Pressing on a surface up to
+# ~5 mm deep that is the end sphere and the box(es) under it (the next sphere is 10 mm back);
+# at 10 mm/s the pairs are made again every ~0.2 s.
+PAIR_MARGIN = 0.002
 
 
 @dataclass(frozen=True)
@@ -54,14 +65,29 @@ class Spheres:
     radii: np.ndarray  # (S,), m
 
 
-@dataclass
+@dataclass(frozen=True)
 class ContactResult:
-    """The wrench the cell applies to the tool (world axes; moment about `origin`)."""
+    """The wrench the cell applies to the tool (world axes; moment about `origin`).
 
-    force: np.ndarray
-    torque: np.ndarray
-    origin: np.ndarray
+    Held as plain floats (pybullet and the force sensor's arithmetic take them so, every
+    tick); force, torque and origin give them as arrays."""
+
+    force_xyz: list[float]
+    torque_xyz: list[float]
+    origin_xyz: list[float]
     points: int  # how many spheres touch
+
+    @property
+    def force(self) -> np.ndarray:
+        return np.array(self.force_xyz)
+
+    @property
+    def torque(self) -> np.ndarray:
+        return np.array(self.torque_xyz)
+
+    @property
+    def origin(self) -> np.ndarray:
+        return np.array(self.origin_xyz)
 
 
 class Obstacles:
@@ -70,7 +96,11 @@ class Obstacles:
     def __init__(self, boxes: list[Box]) -> None:
         self.boxes = boxes
         self.rotations = np.array([b.pose[:3, :3] for b in boxes])  # (B, 3, 3)
-        self.rotation_rows = [r.tolist() for r in self.rotations]  # the same, as plain floats
+        # the same as plain floats, for the narrow phase: R by rows, Rᵀ by rows, centre, half sizes
+        self.rotation_rows = [r.tolist() for r in self.rotations]
+        self.rotation_columns = [r.T.tolist() for r in self.rotations]
+        self.origin_rows = [o.tolist() for o in (b.pose[:3, 3] for b in boxes)]
+        self.half_rows = [b.half_extents.tolist() for b in boxes]
         self.origins = np.array([b.pose[:3, 3] for b in boxes])  # (B, 3)
         self.half = np.array([b.half_extents for b in boxes])  # (B, 3)
         # local = world · M − T for all boxes at once: M (3, 3B) holds the rotations side by side
@@ -108,43 +138,57 @@ def sphere_depths(
     `previous` holds the normals of the spheres that touched on the last tick: a sphere
     whose centre has sunk inside a box keeps pushing out through the face it came in by
     (the nearest face of a thin box would, past half its thickness, be the far one)."""
-    local = (centers @ obstacles.to_local - obstacles.offset).reshape(len(centers), -1, 3)  # (S, B, 3)
-    q = np.abs(local) - obstacles.half
-    q_out = np.maximum(q, 0.0)
-    sdf = np.sqrt(np.einsum("sbi,sbi->sb", q_out, q_out)) + np.minimum(q.max(axis=2), 0.0)
+    local, sdf = _box_distances(centers, obstacles)
     depth = (radii - sdf.min(axis=1)).tolist()  # in the union of the boxes: from the nearest one
     hits = [i for i, d in enumerate(depth) if d > 0.0]  # (on a handful of spheres, cheaper than numpy)
     if not hits:
         return []
     best = sdf.argmin(axis=1).tolist()
     previous = previous or {}
-    return [_touch(i, best[i], float(radii[i]), local, obstacles, centers, previous.get(i)) for i in hits]
+    return [
+        _touch(i, float(radii[i]), local[i, b].tolist(), b, obstacles, centers[i].tolist(), previous.get(i))
+        for i, b in ((i, best[i]) for i in hits)
+    ]
+
+
+def _box_distances(centers: np.ndarray, obstacles: Obstacles) -> tuple[np.ndarray, np.ndarray]:
+    """The centres in each box's frame (S, B, 3) and their signed distances to the boxes (S, B)."""
+    local = (centers @ obstacles.to_local - obstacles.offset).reshape(len(centers), -1, 3)
+    q = np.abs(local) - obstacles.half
+    q_out = np.maximum(q, 0.0)
+    return local, np.sqrt(np.einsum("sbi,sbi->sb", q_out, q_out)) + np.minimum(q.max(axis=2), 0.0)
 
 
 def _touch(
     i: int,
-    b: int,
     radius: float,
-    local: np.ndarray,
+    l: list[float],
+    b: int,
     obstacles: Obstacles,
-    centers: np.ndarray,
+    center: list[float],
     previous: list[float] | None,
 ):
-    """One touching sphere against box b: the outward normal toward its centre from the
-    nearest surface point if the centre is outside; else out of the face whose normal is
-    nearest the previous normal, or with no previous contact the nearest face.
-    (Plain floats: on three numbers they are faster than numpy.)"""
-    l, half = local[i, b].tolist(), obstacles.half[b].tolist()
-    q = [abs(x) - h for x, h in zip(l, half, strict=True)]
-    q_out = [max(x, 0.0) for x in q]
-    outside = math.sqrt(q_out[0] ** 2 + q_out[1] ** 2 + q_out[2] ** 2)
+    """Sphere i (centre `center`, world; `l` in the frame of box b) touching box b: the
+    outward normal toward its centre from the nearest surface point if the centre is
+    outside; else out of the face whose normal is nearest the previous normal, or with no
+    previous contact the nearest face. (Plain floats: on three numbers they are faster
+    than numpy.)"""
+    half = obstacles.half_rows[b]
+    (lx, ly, lz), (hx, hy, hz) = l, half
+    qx, qy, qz = abs(lx) - hx, abs(ly) - hy, abs(lz) - hz
+    ex, ey, ez = max(qx, 0.0), max(qy, 0.0), max(qz, 0.0)
+    outside = math.sqrt(ex**2 + ey**2 + ez**2)
     rows = obstacles.rotation_rows[b]
     if outside > 1e-12:
-        n_local = [math.copysign(x / outside, y) for x, y in zip(q_out, l, strict=True)]
+        nx, ny, nz = (
+            math.copysign(ex / outside, lx),
+            math.copysign(ey / outside, ly),
+            math.copysign(ez / outside, lz),
+        )
         sdf = outside
     else:
         if previous is None:
-            k = max(range(3), key=q.__getitem__)
+            k = max(range(3), key=(qx, qy, qz).__getitem__)
             sign = 1.0 if l[k] >= 0.0 else -1.0
         else:
             p = [sum(r[axis] * v for r, v in zip(rows, previous, strict=True)) for axis in range(3)]  # Rᵀ·n
@@ -152,16 +196,12 @@ def _touch(
             sign = 1.0 if p[k] >= 0.0 else -1.0
         n_local = [0.0, 0.0, 0.0]
         n_local[k] = sign
+        nx, ny, nz = n_local
         sdf = sign * l[k] - half[k]  # minus the distance in to that face
-    normal = [r[0] * n_local[0] + r[1] * n_local[1] + r[2] * n_local[2] for r in rows]  # R·n
-    point = [c - sdf * n for c, n in zip(centers[i].tolist(), normal, strict=True)]
+    normal = [r[0] * nx + r[1] * ny + r[2] * nz for r in rows]  # R·n
+    cx, cy, cz = center
+    point = [cx - sdf * normal[0], cy - sdf * normal[1], cz - sdf * normal[2]]
     return i, radius - sdf, normal, point
-
-
-def cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a × b for 3-vectors (np.cross costs ten times more on vectors this short; and
-    indexing numpy arrays element by element costs more than the arithmetic: plain floats)."""
-    return np.array(cross3(np.asarray(a).tolist(), np.asarray(b).tolist()))
 
 
 class ContactElement:
@@ -172,13 +212,21 @@ class ContactElement:
         self._near: Obstacles | None = None
         self._countdown = 0
         self._normals: dict[int, list[float]] = {}  # of the spheres that touched last tick
+        # the mid phase: per sphere near a box, (index, centre in the tool frame, radius, boxes
+        # of _pairs_of), made with the tool frame at _pairs_at
+        self._pairs: list[tuple[int, list[float], float, list[int]]] = []
+        self._pairs_of: Obstacles | None = None
+        self._pairs_at: tuple[Sequence[float], Sequence[float]] = ((0.0, 0.0, 0.0), (0.0,) * 9)
         self.set_spheres(spheres)
 
     def set_spheres(self, spheres: Spheres) -> None:
         self.spheres = spheres
+        self._centers = spheres.centers.tolist()
         self.reach = float(np.max(np.linalg.norm(spheres.centers, axis=1) + spheres.radii))
+        self._lever = float(np.max(np.linalg.norm(spheres.centers, axis=1)))
         self._countdown = 0
         self._normals = {}
+        self._pairs_of = None
 
     def may_touch(self, position) -> bool:
         """Could the tool, its link frame at `position`, touch anything now? The broad
@@ -193,8 +241,8 @@ class ContactElement:
 
     def wrench(
         self,
-        position: np.ndarray,
-        rotation: np.ndarray,
+        position: Sequence[float],
+        rotation: Sequence[float],
         com: Sequence[float],
         velocity: Sequence[float],
         omega: Sequence[float],
@@ -202,33 +250,108 @@ class ContactElement:
         """The contact wrench on the tool, or None when nothing touches. Call may_touch
         first, once per tick.
 
-        position, rotation: the tool link frame in the world; com, velocity, omega: a point
-        of the link and its velocity, and the link's angular velocity (world), as plain
+        position, rotation: the tool link frame in the world (rotation as 9 floats by rows,
+        as pybullet's getMatrixFromQuaternion gives it); com, velocity, omega: a point of
+        the link and its velocity, and the link's angular velocity (world). All plain
         floats (pybullet's tuples)."""
         if self._near is None:
             self._normals = {}
             return None
-        centers = position + self.spheres.centers @ rotation.T
-        touches = sphere_depths(centers, self.spheres.radii, self._near, self._normals)
+        if self._near is not self._pairs_of or self._travel(position, rotation) > PAIR_MARGIN:
+            self._make_pairs(position, rotation)
+        touches = self._touches(position, rotation) if self._pairs else []
         self._normals = {i: normal for i, _, normal, _ in touches}
         if not touches:
             return None
-        force, torque = [0.0, 0.0, 0.0], [0.0, 0.0, 0.0]
-        o, c, v0, w = position.tolist(), com, velocity, omega
-        for _, depth, n, p in touches:
-            r = [p[0] - c[0], p[1] - c[1], p[2] - c[2]]
-            v = [a + b for a, b in zip(v0, cross3(w, r), strict=True)]  # velocity of the touching point
-            vn = v[0] * n[0] + v[1] * n[1] + v[2] * n[2]
+        fx = fy = fz = tx = ty = tz = 0.0
+        (ox, oy, oz), (cx, cy, cz), (vx0, vy0, vz0), (wx, wy, wz) = position, com, velocity, omega
+        for _, depth, (nx, ny, nz), (px, py, pz) in touches:  # written out: plain floats, no calls
+            rx, ry, rz = px - cx, py - cy, pz - cz
+            vx, vy, vz = (
+                vx0 + wy * rz - wz * ry,
+                vy0 + wz * rx - wx * rz,
+                vz0 + wx * ry - wy * rx,
+            )  # v + ω × r
+            vn = vx * nx + vy * ny + vz * nz
             f_normal = max(CONTACT_STIFFNESS * depth - CONTACT_DAMPING * vn, 0.0)
-            v_t = [v[k] - vn * n[k] for k in range(3)]
-            speed = math.sqrt(v_t[0] ** 2 + v_t[1] ** 2 + v_t[2] ** 2 + FRICTION_SMOOTHING**2)
+            ux, uy, uz = vx - vn * nx, vy - vn * ny, vz - vn * nz  # the sliding velocity
+            speed = math.sqrt(ux * ux + uy * uy + uz * uz + FRICTION_SMOOTHING**2)
             friction = FRICTION_MU * f_normal / speed
-            f = [f_normal * n[k] - friction * v_t[k] for k in range(3)]
-            t = cross3([p[0] - o[0], p[1] - o[1], p[2] - o[2]], f)
-            for k in range(3):
-                force[k] += f[k]
-                torque[k] += t[k]
-        return ContactResult(np.array(force), np.array(torque), position.copy(), len(touches))
+            gx, gy, gz = (
+                f_normal * nx - friction * ux,
+                f_normal * ny - friction * uy,
+                f_normal * nz - friction * uz,
+            )
+            ax, ay, az = px - ox, py - oy, pz - oz
+            fx, fy, fz = fx + gx, fy + gy, fz + gz
+            tx, ty, tz = tx + (ay * gz - az * gy), ty + (az * gx - ax * gz), tz + (ax * gy - ay * gx)
+        return ContactResult([fx, fy, fz], [tx, ty, tz], list(position), len(touches))
+
+    def _travel(self, position: Sequence[float], rotation: Sequence[float]) -> float:
+        """A bound on how far any sphere centre has moved since the pairs were made:
+        |Δp| + ‖R − R₀‖_F·max|c| (the Frobenius norm bounds the spectral one)."""
+        (x0, y0, z0), (a0, a1, a2, a3, a4, a5, a6, a7, a8) = self._pairs_at
+        x, y, z = position
+        b0, b1, b2, b3, b4, b5, b6, b7, b8 = rotation
+        dp = math.sqrt((x - x0) ** 2 + (y - y0) ** 2 + (z - z0) ** 2)
+        dr = math.sqrt(
+            (b0 - a0) ** 2
+            + (b1 - a1) ** 2
+            + (b2 - a2) ** 2
+            + (b3 - a3) ** 2
+            + (b4 - a4) ** 2
+            + (b5 - a5) ** 2
+            + (b6 - a6) ** 2
+            + (b7 - a7) ** 2
+            + (b8 - a8) ** 2
+        )
+        return dp + dr * self._lever
+
+    def _make_pairs(self, position: Sequence[float], rotation: Sequence[float]) -> None:
+        """The mid phase: each sphere with the near boxes it is within PAIR_MARGIN of."""
+        near = self._near
+        assert near is not None
+        r = np.array(rotation).reshape(3, 3)
+        centers = np.asarray(position) + self.spheres.centers @ r.T
+        _, sdf = _box_distances(centers, near)
+        close = (sdf - self.spheres.radii[:, None] <= PAIR_MARGIN).tolist()
+        self._pairs = [
+            (i, self._centers[i], float(self.spheres.radii[i]), [b for b, yes in enumerate(row) if yes])
+            for i, row in enumerate(close)
+            if any(row)
+        ]
+        self._pairs_of, self._pairs_at = near, (tuple(position), tuple(rotation))
+
+    def _touches(
+        self, position: Sequence[float], rotation: Sequence[float]
+    ) -> list[tuple[int, float, list[float], list[float]]]:
+        """The narrow phase, as sphere_depths but on the pairs alone, in plain floats."""
+        near = self._near
+        assert near is not None
+        px, py, pz = position
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = rotation
+        columns, origins, halves = near.rotation_columns, near.origin_rows, near.half_rows
+        touches = []
+        for i, (cx, cy, cz), radius, boxes in self._pairs:
+            x = px + r0 * cx + r1 * cy + r2 * cz
+            y = py + r3 * cx + r4 * cy + r5 * cz
+            z = pz + r6 * cx + r7 * cy + r8 * cz
+            best, best_box, best_local = math.inf, -1, [0.0, 0.0, 0.0]
+            for b in boxes:  # the deepest box: the least signed distance, the first of equals
+                (ox, oy, oz), (u, v, w), (hx, hy, hz) = origins[b], columns[b], halves[b]
+                dx, dy, dz = x - ox, y - oy, z - oz
+                lx = u[0] * dx + u[1] * dy + u[2] * dz  # Rᵀ·(x − o)
+                ly = v[0] * dx + v[1] * dy + v[2] * dz
+                lz = w[0] * dx + w[1] * dy + w[2] * dz
+                qx, qy, qz = abs(lx) - hx, abs(ly) - hy, abs(lz) - hz
+                ex, ey, ez = max(qx, 0.0), max(qy, 0.0), max(qz, 0.0)
+                sdf = math.sqrt(ex * ex + ey * ey + ez * ez) + min(max(qx, qy, qz), 0.0)
+                if sdf < best:
+                    best, best_box, best_local = sdf, b, [lx, ly, lz]
+            if radius - best > 0.0:
+                previous = self._normals.get(i)
+                touches.append(_touch(i, radius, best_local, best_box, near, [x, y, z], previous))
+        return touches
 
 
 def cross3(a: list[float], b: list[float]) -> list[float]:

@@ -28,7 +28,6 @@ from sim.contact import (
     ContactResult,
     Obstacles,
     Spheres,
-    cross,
     cross3,
     finger_spheres,
     join,
@@ -42,7 +41,7 @@ from sim.sensors.ultrasound import Ultrasound
 
 TOOL_NAMES = ("peg", "sharp_peg", "none")
 _TOOL_Z = P.FINGER_TIP  # the tool link's frame is ToolRef: z = FINGER_TIP on the flange axis
-_SENSOR_IN_TOOL = np.array([0.0, 0.0, P.SENSOR_Z - P.FINGER_TIP])
+_SENSOR_Z_IN_TOOL = P.SENSOR_Z - P.FINGER_TIP  # the sensor's origin on the tool link's z axis
 _BOTTOM_ROW = (0.0, 0.0, 0.0, 1.0)
 _STILL = (0.0, 0.0, 0.0)
 _GRAVITY = tuple(GRAVITY.tolist())
@@ -153,13 +152,13 @@ class SimCell:
             pb.applyExternalForce(
                 self.arm,
                 self.tool_link,
-                contact.force.tolist(),
-                contact.origin.tolist(),
+                contact.force_xyz,
+                contact.origin_xyz,
                 pb.WORLD_FRAME,
                 physicsClientId=self.client,
             )
             pb.applyExternalTorque(
-                self.arm, self.tool_link, contact.torque.tolist(), pb.WORLD_FRAME, physicsClientId=self.client
+                self.arm, self.tool_link, contact.torque_xyz, pb.WORLD_FRAME, physicsClientId=self.client
             )
         self._last_contact = contact
         pb.stepSimulation(physicsClientId=self.client)
@@ -181,8 +180,8 @@ class SimCell:
     def _contact_wrench(self, state: tuple) -> ContactResult | None:
         if not self._contact.may_touch(state[4]):  # the cheap test first: most ticks end here
             return None
-        pose = self._tick_pose()
-        return self._contact.wrench(pose[:3, 3], pose[:3, :3], state[0], state[6], state[7])
+        rotation = pb.getMatrixFromQuaternion(state[5])
+        return self._contact.wrench(state[4], rotation, state[0], state[6], state[7])
 
     def _tick_pose(self) -> np.ndarray:
         """The tool link's frame (world) this tick, from the state fetched after the step;
@@ -286,15 +285,27 @@ class SimCell:
         wx, wy, wz = m * (ax - gx), m * (ay - gy), m * (az - gz)
         r0, r1, r2, r3, r4, r5, r6, r7, r8 = pb.getMatrixFromQuaternion(self._state[5])
         force = [r0 * wx + r3 * wy + r6 * wz, r1 * wx + r4 * wy + r7 * wz, r2 * wx + r5 * wy + r8 * wz]
-        wrench = np.array(force + cross3(self._tool_com, force))
+        wrench = force + cross3(self._tool_com, force)
         contact = self._last_contact
         if contact is not None:
-            pose = self._tick_pose()
-            rotation = pose[:3, :3]
-            origin = pose[:3, 3] + rotation @ _SENSOR_IN_TOOL
-            moment = contact.torque + cross(contact.origin - origin, contact.force)
-            wrench -= np.concatenate([contact.force @ rotation, moment @ rotation])
-        return wrench
+            # less the cell's push on the tool, moved to the sensor's origin (the tool link's
+            # origin, now, plus R·_SENSOR_IN_TOOL: that is R's third column times s)
+            (fx, fy, fz), (tx, ty, tz), (cx, cy, cz) = (
+                contact.force_xyz,
+                contact.torque_xyz,
+                contact.origin_xyz,
+            )
+            px, py, pz = self._state[4]
+            s = _SENSOR_Z_IN_TOOL
+            dx, dy, dz = cx - (px + r2 * s), cy - (py + r5 * s), cz - (pz + r8 * s)  # contact.origin − origin
+            mx, my, mz = tx + (dy * fz - dz * fy), ty + (dz * fx - dx * fz), tz + (dx * fy - dy * fx)
+            wrench[0] -= r0 * fx + r3 * fy + r6 * fz  # Rᵀ·f and Rᵀ·moment
+            wrench[1] -= r1 * fx + r4 * fy + r7 * fz
+            wrench[2] -= r2 * fx + r5 * fy + r8 * fz
+            wrench[3] -= r0 * mx + r3 * my + r6 * mz
+            wrench[4] -= r1 * mx + r4 * my + r7 * mz
+            wrench[5] -= r2 * mx + r5 * my + r8 * mz
+        return np.array(wrench)
 
     def _load_acceleration(self) -> tuple[float, float, float]:
         """Linear acceleration of the tool link's centre of mass, the mean over the last

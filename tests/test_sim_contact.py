@@ -9,7 +9,15 @@ import pytest
 from sim.arm import solve_ik
 from sim.backend import tool_gravity_wrench
 from sim.cell import TABLE_TOP, WORK_POSE_DEG
-from sim.contact import CONTACT_STIFFNESS, FRICTION_MU, Box, Obstacles, sphere_depths
+from sim.contact import (
+    CONTACT_STIFFNESS,
+    FRICTION_MU,
+    Box,
+    ContactElement,
+    Obstacles,
+    peg_spheres,
+    sphere_depths,
+)
 from sim.simcell import SimCell
 
 TOOL_DOWN = np.array([[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]])
@@ -253,3 +261,25 @@ def test_pressing_too_hard_saturates_the_reading_at_the_rated_force(sim):
     assert np.all(np.diff(pushes) >= -1e-6)  # it only ever pushed harder: the table never let go
     assert true[2] > 58.8
     assert reading[2] == pytest.approx(58.8)  # 6 kg, the rated maximum
+
+
+def test_the_broad_and_mid_phases_leave_out_no_touch(sim):
+    """The contact element's touches, tick by tick over a random walk of the tool through
+    the contour and the plate, are those of every sphere against every box."""
+    spheres = peg_spheres(0.025, 0.005, shaft_from=0.0)
+    element = ContactElement(Obstacles(sim.cell.boxes), spheres)
+    everything = Obstacles(sim.cell.boxes)
+    rng, touched = np.random.default_rng(3), 0
+    for start in (sim.objects()["contour"][:3, 3], sim.objects()["hole"][:3, 3]):
+        position, angles = start + np.array([0.0, 0.0, -0.02]), np.zeros(3)
+        for _ in range(400):
+            position = position + rng.normal(0.0, 0.0015, 3)  # up to ~1.5 m/s at 1 ms
+            angles = angles + rng.normal(0.0, 0.01, 3)
+            rotation = pb.getMatrixFromQuaternion(pb.getQuaternionFromEuler(angles.tolist()))
+            r = np.array(rotation).reshape(3, 3)
+            element.may_touch(position)
+            got = element.wrench(position.tolist(), rotation, position.tolist(), (0, 0, 0), (0, 0, 0))
+            want = sphere_depths(position + spheres.centers @ r.T, spheres.radii, everything)
+            assert (0 if got is None else got.points) == len(want)
+            touched += len(want) > 0
+    assert 100 < touched < 700  # it did touch, and not all the time

@@ -134,8 +134,10 @@ class ForceTorqueSensor:
 
     def read(self, true_wrench: np.ndarray) -> np.ndarray:
         """One sample: the reading (6,) for the wrench acting now."""
-        noise = self._rng.standard_normal(6) * self._noise_counts
-        counts = np.rint(self._counts_per_newton @ true_wrench + noise)
+        # loc + scale·z: the same numbers as standard_normal(6)·scale, in one call
+        counts = self._rng.normal(0.0, self._noise_counts, 6)
+        counts += self._counts_per_newton @ true_wrench
+        np.rint(counts, out=counts)
         channels = counts.tolist()  # (min and max of six plain floats: cheaper than numpy's)
         self.saturated = max(channels) > ADC_MAX or min(channels) < ADC_MIN
         if self.saturated:
