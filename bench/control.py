@@ -11,7 +11,9 @@ For each control period (1 ms and 28 ms), in one run:
 Each pair is run --repeat times (default 3), alternating, and the fastest of each counts;
 both wall time and this process's CPU time are measured (on a shared machine the CPU
 time is the steadier figure: other processes do not add to it).
-Bars (issue 4): RTF >= 10 at 1 ms; overhead <= 2x bare stepping.
+Bars (issue 4): RTF >= 10 at 1 ms; overhead <= 2x bare stepping. The last two columns split
+the controlled run: the bare cell's microseconds per 1 ms tick, and what the runtime adds per
+control period (controlled minus bare, over the periods).
 
     .venv/bin/python bench/control.py [--trace] [--repeat N]
 """
@@ -38,6 +40,7 @@ from april_lang.runtime.values import Force, Reached, Sensor  # noqa: E402
 from sim.simcell import SimCell  # noqa: E402
 
 DOWN = (0.0, 180.0, 0.0)
+SIM_TICK_S = 0.001  # SimCell's default tick
 
 
 def contour_pose(robot: Robot, y_mm: float, height_mm: float) -> np.ndarray:
@@ -108,7 +111,7 @@ def main() -> None:
     )
     print(
         f"{'period':>7} {'time':>4} {'sim s':>7} {'ctrl s':>7} {'RTF':>6} {'bare s':>7} {'bare RTF':>8} "
-        f"{'overhead':>8}"
+        f"{'overhead':>8} {'us/tick':>8} {'runtime us/period':>17}"
     )
     for period_ms in (1, 28):
         best = {"wall": [math.inf, math.inf], "cpu": [math.inf, math.inf]}
@@ -117,10 +120,12 @@ def main() -> None:
             bare_wall, bare_cpu = bare(period_ms, sim, sent)
             best["wall"] = [min(best["wall"][0], wall), min(best["wall"][1], bare_wall)]
             best["cpu"] = [min(best["cpu"][0], cpu), min(best["cpu"][1], bare_cpu)]
+        ticks, periods = round(sim / SIM_TICK_S), round(sim / (period_ms / 1000.0))
         for clock, (ctrl_s, bare_s) in best.items():
             print(
                 f"{period_ms:>5}ms {clock:>4} {sim:7.2f} {ctrl_s:7.2f} {sim / ctrl_s:6.1f} {bare_s:7.2f} "
-                f"{sim / bare_s:8.1f} {ctrl_s / bare_s:7.2f}x"
+                f"{sim / bare_s:8.1f} {ctrl_s / bare_s:7.2f}x {bare_s / ticks * 1e6:8.1f} "
+                f"{(ctrl_s - bare_s) / periods * 1e6:17.1f}"
             )
     print("bars: RTF >= 10 at 1 ms; overhead <= 2x bare stepping")
 

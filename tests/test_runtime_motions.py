@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from april_lang.runtime import frames, kinematics
+from april_lang.runtime import damping, frames, kinematics
 from april_lang.runtime.errors import SafetyStop
 from april_lang.runtime.robot import Robot
 from april_lang.runtime.values import (
@@ -335,3 +335,74 @@ def test_joint_limit_is_caught_when_a_joint_runs_into_it(cell, tmp_path):
     assert status == Status.JointLimit and "joint 5" in message
     assert move.safety(away, np.zeros(6)) is None
     robot.close()
+
+
+def test_the_folded_period_is_the_law_step_by_step(cell, tmp_path):
+    """CompMove's period, folded into one matrix and plain floats, against the law worked step by
+    step (docs/control.md): Fs, Fc = cMs·(Fs − inertial), K·(Fd − Fc) with Und left out, the
+    target error, rQc and the move to the flange origin; a tilted compliance frame that is not
+    the ForceRef, a full K and a gravity load away from the sensor axes."""
+    from april_lang.runtime.compmove import CompMove, flange_twist
+    from april_lang.runtime.values import Gain
+
+    robot = fresh_robot(cell, tmp_path, 28)
+    robot.movej(10, 60, -150, 20, -50, 30)
+    rng = np.random.default_rng(7)
+    ref = frames.trans(5, -10, 180, 8, -6, 20)
+    robot.force_ref(frames.trans(0, 3, 150, 0, 4, 0))
+    robot.gain(Gain.from_matrix(np.diag([0.5, 0.5, 4.0, 20.0, 0.3, 0.3]) + 0.05 * rng.normal(size=(6, 6))))
+    robot.force_reader.bias = rng.normal(size=6) * 0.1
+    setpoint = Force((0.0, UND, 5.0, 0.1, 0.0, UND))
+    target = robot.here() @ frames.trans(30, 40, -20, 5, -8, 12)
+    move = CompMove(robot, Sensor.ForceSensor, ref, target, setpoint, After(1.0))
+    robot.motion = robot.context("CompMove", ref, False)
+    move.accel = (rng.normal(size=6) * [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]).tolist()
+    flange_m, raw = cell.flange_pose(), cell.read_force()
+    rows = flange_m.tolist()
+    out = move.period_matrix() @ np.array(raw.tolist() + move.period_inputs(rows))
+
+    fs = robot.force_reader.compensated(raw, flange_m)
+    rot_f, a, alpha = flange_m[:3, :3], np.array(move.accel[:3]), np.array(move.accel[3:])
+    a_com = a + np.cross(alpha, rot_f @ move.com_in_flange)  # the load as a point mass
+    f = move.load_mass * (move.sensor_rot_t @ rot_f.T @ a_com)
+    inertial = np.concatenate([f, np.cross(move.load_com, f)])
+    fc = robot.motion.cms @ (fs - inertial)
+    assert np.allclose(out[:6], robot.force_cms @ fs, atol=1e-9)
+    assert np.allclose(out[6:12], fc, atol=1e-9)
+    assert np.allclose(out[12:], damping.force_correction(move.matrix, setpoint.array(), fc), atol=1e-9)
+
+    pose = frames.from_si(flange_m) @ ref
+    rel = frames.inverse(pose) @ target
+    error = np.concatenate([rel[:3, 3], np.degrees(frames.rotation_vector(rel[:3, :3]))])
+    assert np.allclose(move.target_error(rows), error, atol=1e-9)
+
+    xc = rng.normal(size=6) * 10.0
+    to_flange = frames.twist_rotation(ref[:3, :3]) @ move.to_flange
+    got = move.to_world(rows, (to_flange @ xc).tolist())
+    assert np.allclose(got, flange_twist(pose, ref, xc), atol=1e-12)
+    robot.close()
+
+
+def test_the_trace_does_not_change_the_motion_and_a_seed_repeats_it(tmp_path):
+    """A CompMove with the trace on moves the arm exactly as with it off; the same seed gives a
+    byte-identical trace."""
+
+    def follow(trace: str | None) -> np.ndarray:
+        c = simcell.SimCell(seed=3)
+        robot = Robot(c, period_ms=1, trace_path=trace)
+        over_the_contour_start(robot, 5.0)
+        tip = robot.peg_tip()
+        robot.force_ref(tip)
+        robot.speed(10.0)
+        robot.compmove(
+            Sensor.ForceSensor, tip, contour_point(robot, 40.0, 0.0), Force((0, 0, 5.0, 0, 0, 0)), After(0.6)
+        )
+        q = c.joint_positions()
+        robot.close()
+        c.close()
+        return q
+
+    q_traced = follow(str(tmp_path / "a.csv"))
+    assert np.array_equal(follow(None), q_traced)
+    follow(str(tmp_path / "b.csv"))
+    assert (tmp_path / "a.csv").read_bytes() == (tmp_path / "b.csv").read_bytes()

@@ -8,7 +8,7 @@ Each period (SPEC §3, paper §3.2):
   5. Ẋc = Ẋd + ΔẊc, taken to the world by rQc and moved from the compliance frame's
      origin to the flange's, sent on the ALTER channel (command_cartesian_velocity).
 Before that, each period checks the end condition and the safety conditions:
-over-force (in Robot.begin_period), contact loss, joint limits.
+over-force (Robot.check_force), contact loss, joint limits.
 """
 
 from __future__ import annotations
@@ -114,7 +114,9 @@ class CompMove:
         self.sensor = sensor
         self.ref = ref
         self.target = target
-        self.target_pos, self.target_rot = target[:3, 3], target[:3, :3]  # views, sliced once
+        # the rows of (Rt·Rrᵀ | pt), floats for target_error
+        self.target_rows = np.hstack([target[:3, :3] @ ref[:3, :3].T, target[:3, 3:]]).tolist()
+        self.ref_inverse_rows = frames.inverse(ref)[:3].tolist()
         self.end = end
         self.setpoint = setpoint.array()
         if sensor == Sensor.ForceSensor:
@@ -126,6 +128,7 @@ class CompMove:
                 else damping.default_correction(rf_side(robot, ref))
             )
         self.compliant = damping.compliant_axes(self.matrix, self.setpoint)
+        self.free = (~self.compliant).tolist()  # the axes the nominal velocity drives
         self.law, self.setpoint0 = damping.masked(self.matrix, self.setpoint)
         self.to_flange = flange_twist_matrix(ref)
         contact = ~np.isnan(self.setpoint) & (np.nan_to_num(self.setpoint) != 0.0) & self.compliant
@@ -141,15 +144,14 @@ class CompMove:
         self.contact_made = False
         self.gone_for = 0.0
         self.elapsed = 0.0
-        self.twist = np.zeros(6)  # the flange twist commanded now (world axes, SI)
-        self.accel = np.zeros(6)  # its change per second over the last tick
+        self.twist = [0.0] * 6  # the flange twist commanded now (world axes, SI)
+        self.accel = [0.0] * 6  # its change per second over the last tick
         # set by run: the servo tick, the filter's gain per tick, the ALTER channel
         self.tick = self.twist_gain = 0.0
         self.command = robot.backend.command_cartesian_velocity
         tool = robot.force_reader.tool
         sensor = robot.sensor_in_flange_mm
         self.load_mass, self.load_com = tool.mass, tool.com
-        self.load_com_list = [float(c) for c in tool.com]
         self.com_in_flange = sensor[:3, 3] * frames.MM + sensor[:3, :3] @ tool.com  # m
         self.sensor_rot_t = sensor[:3, :3].T
 
@@ -166,125 +168,247 @@ class CompMove:
     # ---------------------------------------------------------------- the loop
 
     def run(self) -> Status:
-        robot = self.robot
-        ref, cms, to_flange = self.ref, robot.motion.cms, self.to_flange
-        period, backend = robot.period_s, robot.backend
-        tick = backend.tick
+        """The period loop. Each period: read the flange pose, the wrist sensor (and the IR
+        sensors when asked) and the joints; the trace row; over-force; the wrench products
+        of one period as one matrix product (period_matrix); contact loss and joint limits;
+        the end condition; the law; the twist filter's ticks. In plain floats elsewhere:
+        numpy's per-call cost dominates on 3- and 6-vectors."""
+        robot, backend = self.robot, self.robot.backend
+        period, tick = robot.period_s, backend.tick
         ticks = max(1, int(round(period / tick)))  # as Robot.end_period_interpolated steps
         self.tick, self.twist_gain = tick, min(1.0, tick / TWIST_SMOOTHING)
         self.command = backend.command_cartesian_velocity
+        matrix = self.period_matrix()
+        # the compliance-frame twist -> the flange's, in flange axes (rotated to the world below)
+        to_flange = frames.twist_rotation(self.ref[:3, :3]) @ self.to_flange
+        with_prox = robot.motion.sample_prox or robot.trace_sensors
+        force_motion = self.sensor == Sensor.ForceSensor
+        read_force, joints, flange_pose = backend.read_force, backend.joint_positions, backend.flange_pose
+        ir = us = None
+        interrupt = robot.interrupt
         while True:
-            sample = robot.begin_period("CompMove")
-            if sample.stop is not None:
-                return sample.stop
-            # the compliance frame in the world, mm (the trace row has made it already if on)
-            pose = sample.pose if sample.pose is not None else sample.flange @ ref
-            # cMs·Fs (the trace frame is the compliance frame), less the load's inertia
-            fc = sample.frame_wrench - cms @ self.inertial_wrench(sample.flange)
-            error = self.target_error(pose)
-            safety = self.safety(sample, fc)
+            if interrupt.is_set() or robot.max_steps is not None:  # the checks' cheap test first
+                robot.period_checks("CompMove")
+            flange_m = flange_pose()
+            raw = read_force()
+            if with_prox:
+                ir, us = robot.sample_prox()
+            q = joints()
+            if robot.trace is not None:
+                robot.write_period_row("CompMove", flange_m, raw, q, ir, us)
+            rows = flange_m.tolist()
+            out = matrix.dot(np.array(raw.tolist() + self.period_inputs(rows))).tolist()
+            stop = robot.check_force(out[:6])
+            if stop is not None:
+                return stop
+            fc = out[6:12]  # Fc = cMs·Fs less the load's inertia
+            error = self.target_error(rows)
+            safety = self.contact_lost(fc) if self.contact_rows else None
+            if safety is None:
+                safety = self.joint_check(q, None)
             if safety is not None:
                 return robot.safety_stop(*safety)
-            ended = self.ended(self.end, error, fc, sample)
+            ended = self.ended(self.end, error, fc, ir)
             if ended is not None:
-                robot.backend.hold()
-                robot.q_set = sample.q.copy()
+                backend.hold()
+                robot.q_set = q.copy()
                 return ended
-            goal = rotate_twist(pose[:3, :3], to_flange @ self.velocity(fc, error, sample))
-            # Robot.end_period_interpolated, inlined: the twist filter's ticks for one period
+            correction = out[12:] if force_motion else self.proximity_correction(ir)
+            xc = self.velocity(correction, error)
+            goal = self.to_world(rows, to_flange.dot(np.array(xc)).tolist())
             robot.steps += 1
-            for _ in range(ticks):
+            for _ in range(ticks):  # Robot.end_period_interpolated, inlined: the filter's ticks
                 self.ramp_twist(goal)
                 backend.step(tick)
             self.elapsed += period
 
-    def ramp_twist(self, goal: np.ndarray) -> None:
-        """One tick of the commanded twist's first-order filter toward goal."""
-        step = self.twist_gain * (goal - self.twist)
-        self.twist = self.twist + step
-        self.accel = step / self.tick  # the flange's commanded acceleration during this tick
-        self.command(self.twist)
-
-    def inertial_wrench(self, flange_mm: np.ndarray) -> np.ndarray:
-        """What the load's own acceleration adds to the reading (sensor frame), from the
-        acceleration this controller commanded in the last tick: the load as a point mass
-        at its centre of mass, f = m·a_com, m = com × f (the sensor reads m·(a − g)).
-        a_com = a + α × r; the centripetal ω × (ω × r) is left out (< 0.04 N at 30°/s)."""
-        # the cross products and sums in plain floats (this runs every period)
-        rot_f = flange_mm[:3, :3]
-        a0, a1, a2, b0, b1, b2 = self.accel.tolist()
-        r0, r1, r2 = (rot_f @ self.com_in_flange).tolist()
-        a_com = np.array([a0 + (b1 * r2 - b2 * r1), a1 + (b2 * r0 - b0 * r2), a2 + (b0 * r1 - b1 * r0)])
-        m = self.load_mass
-        f0, f1, f2 = (self.sensor_rot_t @ (rot_f.T @ a_com)).tolist()
-        f0, f1, f2 = m * f0, m * f1, m * f2
-        c0, c1, c2 = self.load_com_list
-        return np.array([f0, f1, f2, c1 * f2 - c2 * f1, c2 * f0 - c0 * f2, c0 * f1 - c1 * f0])
-
-    def target_error(self, pose: np.ndarray) -> np.ndarray:
-        """The target relative to the compliance frame: (x, y, z mm, rotation vector deg)."""
-        rot_t = pose[:3, :3].T
-        position = rot_t @ (self.target_pos - pose[:3, 3])
-        # the rotation taking the compliance frame to the target's, in the compliance frame's axes
-        turn = frames.rotation_vector_list(rot_t @ self.target_rot, frames.DEG)
-        return np.array(position.tolist() + turn)
-
-    def velocity(self, fc: np.ndarray, error: np.ndarray, sample: Sample) -> np.ndarray:
-        """Ẋc = Ẋd + ΔẊc in the compliance frame (mm/s, deg/s)."""
+    def period_matrix(self) -> np.ndarray:
+        """The period's linear part as one 18×16 (12×16 on a proximity motion) matrix, for the
+        inputs (raw reading, z, a_f, α_f, 1) of period_inputs: rows 0-5 the compensated wrench
+        in the force frame (over-force), rows 6-11 Fc = cMs·(Fs − inertial), rows 12-17
+        K·(Fd − Fc) with Und left out. The maps are constant during the motion (the frames are
+        fixed to the flange; the tool, its tare and K do not change while it runs); folding
+        them moves only the rounding."""
+        reader = self.robot.force_reader
+        bias = reader.bias[:, None]
+        load = reader.load_matrix()
+        plain = np.hstack([np.eye(6), -load, np.zeros((6, 6)), -bias])  # Fs = raw − L·z − bias
+        fs = np.hstack([np.eye(6), -load, -self.inertial_matrix(), -bias])  # Fs less the inertia
+        fc = self.robot.motion.cms @ fs
+        rows = [self.robot.force_cms @ plain, fc]
         if self.sensor == Sensor.ForceSensor:
-            correction = self.law @ (self.setpoint0 - fc)  # damping.force_correction, Und masked once
-        else:
-            assert sample.ir is not None
-            seen = np.minimum(sample.ir, self.robot.prox_reader.max_range_mm)  # no echo: end of range
-            correction = self.law @ (self.setpoint0 - seen)
-        nominal = damping.nominal_velocity(error, self.compliant, self.robot.speed_mm_s)
-        return nominal + damping.clamp_correction(correction)
+            law = -self.law @ fc
+            law[:, -1] += self.law @ self.setpoint0
+            rows.append(law)
+        return np.vstack(rows)
+
+    def period_inputs(self, rows: list[list[float]]) -> list[float]:
+        """The period's inputs after the reading: z, the world's +Z in flange axes (the
+        gravity load), the commanded acceleration (a, α) of the last tick in flange axes (the
+        inertial wrench), and 1 (the constant terms); ``rows`` the flange pose's, m."""
+        (r00, r01, r02, _), (r10, r11, r12, _), (r20, r21, r22, _), _ = rows
+        a0, a1, a2, b0, b1, b2 = self.accel
+        return [
+            r20,
+            r21,
+            r22,
+            r00 * a0 + r10 * a1 + r20 * a2,
+            r01 * a0 + r11 * a1 + r21 * a2,
+            r02 * a0 + r12 * a1 + r22 * a2,
+            r00 * b0 + r10 * b1 + r20 * b2,
+            r01 * b0 + r11 * b1 + r21 * b2,
+            r02 * b0 + r12 * b1 + r22 * b2,
+            1.0,
+        ]
+
+    def inertial_matrix(self) -> np.ndarray:
+        """6×6: the flange's acceleration (a, α) in flange axes -> what the load's own
+        acceleration adds to the reading (sensor frame), the load as a point mass at its
+        centre of mass: f = m·a_com, m = com × f (the sensor reads m·(a − g)), a_com = a + α × r
+        with r the com from the flange origin (m). The controller knows the acceleration it
+        commanded in the last tick; the centripetal ω × (ω × r) is left out (< 0.04 N at 30°/s)."""
+        rs_t = self.sensor_rot_t  # flange axes -> sensor axes
+        at_com = np.hstack([np.eye(3), -frames.skew(self.com_in_flange)])  # a + α × r = a − r × α
+        return self.load_mass * np.vstack([rs_t, frames.skew(self.load_com) @ rs_t]) @ at_com
+
+    def target_error(self, rows: list[list[float]]) -> list[float]:
+        """The target relative to the compliance frame: (x, y, z mm, rotation vector deg), from
+        the flange pose's rows (m). With the compliance frame P = Rf·Rr, p = Rf·pr + pf, that is
+        Pᵀ(pt − p) = Rrᵀ·Rfᵀ(pt − pf) − Rrᵀpr and rotvec(PᵀRt) = Rrᵀ·rotvec(Rfᵀ·Rt·Rrᵀ) (PᵀRt is
+        Rrᵀ(Rfᵀ·Rt·Rrᵀ)Rr, and a rotation vector turns with its frame): in plain floats."""
+        (r00, r01, r02, x), (r10, r11, r12, y), (r20, r21, r22, z), _ = rows
+        (t00, t01, t02, d0), (t10, t11, t12, d1), (t20, t21, t22, d2) = self.target_rows  # Rt·Rrᵀ | pt
+        d0, d1, d2 = d0 - x / frames.MM, d1 - y / frames.MM, d2 - z / frames.MM
+        e0, e1, e2 = (
+            r00 * d0 + r10 * d1 + r20 * d2,
+            r01 * d0 + r11 * d1 + r21 * d2,
+            r02 * d0 + r12 * d1 + r22 * d2,
+        )
+        u0, u1, u2 = frames.rotation_vector_rows(
+            [
+                [
+                    r00 * t00 + r10 * t10 + r20 * t20,
+                    r00 * t01 + r10 * t11 + r20 * t21,
+                    r00 * t02 + r10 * t12 + r20 * t22,
+                ],
+                [
+                    r01 * t00 + r11 * t10 + r21 * t20,
+                    r01 * t01 + r11 * t11 + r21 * t21,
+                    r01 * t02 + r11 * t12 + r21 * t22,
+                ],
+                [
+                    r02 * t00 + r12 * t10 + r22 * t20,
+                    r02 * t01 + r12 * t11 + r22 * t21,
+                    r02 * t02 + r12 * t12 + r22 * t22,
+                ],
+            ],
+            frames.DEG,
+        )
+        (a00, a01, a02, c0), (a10, a11, a12, c1), (a20, a21, a22, c2) = self.ref_inverse_rows
+        return [
+            a00 * e0 + a01 * e1 + a02 * e2 + c0,
+            a10 * e0 + a11 * e1 + a12 * e2 + c1,
+            a20 * e0 + a21 * e1 + a22 * e2 + c2,
+            a00 * u0 + a01 * u1 + a02 * u2,
+            a10 * u0 + a11 * u1 + a12 * u2,
+            a20 * u0 + a21 * u1 + a22 * u2,
+        ]
+
+    def proximity_correction(self, ir: np.ndarray | None) -> list[float]:
+        """C·(Dd − Dc) with Und left out; no echo counts as the end of the range."""
+        assert ir is not None
+        seen = np.minimum(ir, self.robot.prox_reader.max_range_mm)
+        return (self.law @ (self.setpoint0 - seen)).tolist()
+
+    def velocity(self, correction: list[float], error: list[float]) -> list[float]:
+        """Ẋc = Ẋd + ΔẊc in the compliance frame (mm/s, deg/s), ΔẊc bounded."""
+        n0, n1, n2, n3, n4, n5 = damping.nominal_velocity_list(error, self.free, self.robot.speed_mm_s)
+        c0, c1, c2, c3, c4, c5 = damping.clamp_correction_list(correction)
+        return [n0 + c0, n1 + c1, n2 + c2, n3 + c3, n4 + c4, n5 + c5]
+
+    @staticmethod
+    def to_world(rows: list[list[float]], twist: list[float]) -> list[float]:
+        """A twist in flange axes in the world's axes (Rf·v, Rf·ω); ``rows`` the flange pose's."""
+        (r00, r01, r02, _), (r10, r11, r12, _), (r20, r21, r22, _), _ = rows
+        v0, v1, v2, w0, w1, w2 = twist
+        return [
+            r00 * v0 + r01 * v1 + r02 * v2,
+            r10 * v0 + r11 * v1 + r12 * v2,
+            r20 * v0 + r21 * v1 + r22 * v2,
+            r00 * w0 + r01 * w1 + r02 * w2,
+            r10 * w0 + r11 * w1 + r12 * w2,
+            r20 * w0 + r21 * w1 + r22 * w2,
+        ]
+
+    def ramp_twist(self, goal: list[float]) -> None:
+        """One tick of the commanded twist's first-order filter toward goal (world axes, SI)."""
+        k, (g0, g1, g2, g3, g4, g5), (t0, t1, t2, t3, t4, t5) = self.twist_gain, goal, self.twist
+        s0, s1, s2, s3, s4, s5 = (
+            k * (g0 - t0),
+            k * (g1 - t1),
+            k * (g2 - t2),
+            k * (g3 - t3),
+            k * (g4 - t4),
+            k * (g5 - t5),
+        )
+        self.twist = twist = [t0 + s0, t1 + s1, t2 + s2, t3 + s3, t4 + s4, t5 + s5]
+        h = self.tick  # the flange's commanded acceleration during this tick: step / tick
+        self.accel = [s0 / h, s1 / h, s2 / h, s3 / h, s4 / h, s5 / h]
+        self.command(np.array(twist))
 
     # ---------------------------------------------------------------- conditions
 
-    def ended(self, end: EndCond, error: np.ndarray, fc: np.ndarray, sample: Sample) -> Status | None:
+    def ended(
+        self, end: EndCond, error: list[float], fc: list[float], ir: np.ndarray | None
+    ) -> Status | None:
         if isinstance(end, Reached):
             tol = REACHED_MM if end.axis < 3 else REACHED_DEG
             return Status.EndReached if abs(error[end.axis]) <= tol else None
         if isinstance(end, ForceAbove):
             return Status.EndForce if abs(fc[end.axis]) >= end.force else None
         if isinstance(end, DistBelow):
-            d = sample.ir[end.sensor] if sample.ir is not None else NO_ECHO
+            d = ir[end.sensor] if ir is not None else NO_ECHO
             return Status.EndDistance if d < NO_ECHO and d <= end.distance else None
         if isinstance(end, After):
             return Status.EndTime if self.elapsed >= end.seconds - 1e-9 else None
         if isinstance(end, Either):
-            return self.ended(end.first, error, fc, sample) or self.ended(end.second, error, fc, sample)
+            return self.ended(end.first, error, fc, ir) or self.ended(end.second, error, fc, ir)
         raise TypeError(f"not an end condition: {end!r}")
 
     def safety(self, sample: Sample, fc: np.ndarray) -> tuple[Status, str] | None:
-        robot = self.robot
-        if self.contact_axes:
-            fcl = fc.tolist()
-            made, gone = False, True  # in plain loops: this runs every period
-            for i, need, low in self.contact_rows:
-                fi = abs(fcl[i])
-                made = made or fi >= need
-                gone = gone and fi < low
-            if made:
-                self.contact_made = True
-            if self.contact_made and gone:
-                self.gone_for += robot.period_s
-                if self.gone_for >= CONTACT_LOSS_TIME:
-                    return Status.ContactLost, f"the contact force stayed near zero for {self.gone_for:.2f} s"
-            else:
-                self.gone_for = 0.0
-        # in plain floats first: most periods are nowhere near a limit
-        for qi, lo, hi in zip(sample.q.tolist(), self.joint_low_list, self.joint_high_list, strict=True):
-            if qi < lo or qi > hi:
-                return self.joint_limit(sample)
+        """The period's safety conditions after over-force: contact loss, joint limits."""
+        lost = self.contact_lost(fc.tolist()) if self.contact_rows else None
+        return lost if lost is not None else self.joint_check(sample.q, sample.qd)
+
+    def contact_lost(self, fc: list[float]) -> tuple[Status, str] | None:
+        """ContactLost once contact was made and the force stayed gone for CONTACT_LOSS_TIME."""
+        made, gone = False, True  # in plain loops: this runs every period
+        for i, need, low in self.contact_rows:
+            fi = abs(fc[i])
+            made = made or fi >= need
+            gone = gone and fi < low
+        if made:
+            self.contact_made = True
+        if self.contact_made and gone:
+            self.gone_for += self.robot.period_s
+            if self.gone_for >= CONTACT_LOSS_TIME:
+                return Status.ContactLost, f"the contact force stayed near zero for {self.gone_for:.2f} s"
+        else:
+            self.gone_for = 0.0
         return None
 
-    def joint_limit(self, sample: Sample) -> tuple[Status, str] | None:
-        """JointLimit when a joint past its margin is moving further toward its limit."""
-        q = sample.q
-        # this period's velocities (the run samples them only here; nothing has stepped since)
-        qd = sample.qd if sample.qd is not None else self.robot.backend.joint_velocities()
+    def joint_check(self, q: np.ndarray, qd: np.ndarray | None) -> tuple[Status, str] | None:
+        """JointLimit when a joint past its margin is moving further toward its limit; qd None:
+        read from the backend, only then (nothing has stepped since q was read)."""
+        # in plain floats first, unrolled: this runs every period, mostly nowhere near a limit
+        q0, q1, q2, q3, q4, q5 = q.tolist()
+        lo0, lo1, lo2, lo3, lo4, lo5 = self.joint_low_list
+        hi0, hi1, hi2, hi3, hi4, hi5 = self.joint_high_list
+        if lo0 <= q0 <= hi0 and lo1 <= q1 <= hi1 and lo2 <= q2 <= hi2 and lo3 <= q3 <= hi3:
+            if lo4 <= q4 <= hi4 and lo5 <= q5 <= hi5:
+                return None
+        if qd is None:
+            qd = self.robot.backend.joint_velocities()
         near = ((q < self.joint_low) & (qd < 0.0)) | ((q > self.joint_high) & (qd > 0.0))
         if near.any():
             j = int(np.argmax(near))

@@ -98,16 +98,24 @@ def masked(matrix: np.ndarray, setpoint: np.ndarray) -> tuple[np.ndarray, np.nda
 
 
 def clamp_correction(dx: np.ndarray) -> np.ndarray:
-    v, w = dx[:3], dx[3:]
-    v2, w2 = float(np.dot(v, v)), float(np.dot(w, w))
-    if v2 <= MAX_CORR_V * MAX_CORR_V and w2 <= MAX_CORR_W * MAX_CORR_W:
+    """ΔẊc with its translational part bounded by MAX_CORR_V and its rotational by MAX_CORR_W."""
+    return np.array(clamp_correction_list(dx.tolist()))
+
+
+def clamp_correction_list(dx: list[float]) -> list[float]:
+    """clamp_correction on six floats (the control period's form: numpy's per-call cost
+    dominates on six numbers)."""
+    v0, v1, v2, w0, w1, w2 = dx
+    vv, ww = v0 * v0 + v1 * v1 + v2 * v2, w0 * w0 + w1 * w1 + w2 * w2
+    if vv <= MAX_CORR_V * MAX_CORR_V and ww <= MAX_CORR_W * MAX_CORR_W:
         return dx
-    out = dx.copy()
-    if v2 > MAX_CORR_V * MAX_CORR_V:
-        out[:3] *= MAX_CORR_V / v2**0.5
-    if w2 > MAX_CORR_W * MAX_CORR_W:
-        out[3:] *= MAX_CORR_W / w2**0.5
-    return out
+    if vv > MAX_CORR_V * MAX_CORR_V:
+        s = MAX_CORR_V / vv**0.5
+        v0, v1, v2 = v0 * s, v1 * s, v2 * s
+    if ww > MAX_CORR_W * MAX_CORR_W:
+        s = MAX_CORR_W / ww**0.5
+        w0, w1, w2 = w0 * s, w1 * s, w2 * s
+    return [v0, v1, v2, w0, w1, w2]
 
 
 def nominal_velocity(error: np.ndarray, compliant: np.ndarray, speed: float) -> np.ndarray:
@@ -116,13 +124,20 @@ def nominal_velocity(error: np.ndarray, compliant: np.ndarray, speed: float) -> 
 
     ``error`` is the target relative to the compliance frame: (x, y, z mm, rotation
     vector deg), in compliance-frame axes."""
-    free = np.where(compliant, 0.0, error)
-    move = free[:3]
-    dist = float(np.dot(move, move)) ** 0.5
+    return np.array(nominal_velocity_list(error.tolist(), (~compliant).tolist(), speed))
+
+
+def nominal_velocity_list(error: list[float], free: list[bool], speed: float) -> list[float]:
+    """nominal_velocity on floats; ``free`` marks the non-compliant axes."""
+    e0, e1, e2, e3, e4, e5 = error
+    f0, f1, f2, f3, f4, f5 = free
+    e0, e1, e2 = e0 if f0 else 0.0, e1 if f1 else 0.0, e2 if f2 else 0.0
+    e3, e4, e5 = e3 if f3 else 0.0, e4 if f4 else 0.0, e5 if f5 else 0.0
+    dist = (e0 * e0 + e1 * e1 + e2 * e2) ** 0.5
     time_to_go = max(dist / speed, SETTLE_TIME) if speed > 0 else SETTLE_TIME
-    vel = free / time_to_go
-    turn = vel[3:]
-    w = float(np.dot(turn, turn)) ** 0.5
+    w0, w1, w2 = e3 / time_to_go, e4 / time_to_go, e5 / time_to_go
+    w = (w0 * w0 + w1 * w1 + w2 * w2) ** 0.5
     if w > MAX_NOMINAL_W:
-        turn *= MAX_NOMINAL_W / w
-    return vel
+        s = MAX_NOMINAL_W / w
+        w0, w1, w2 = w0 * s, w1 * s, w2 * s
+    return [e0 / time_to_go, e1 / time_to_go, e2 / time_to_go, w0, w1, w2]

@@ -179,9 +179,14 @@ def rotation_vector(rot: np.ndarray) -> np.ndarray:
 
 
 def rotation_vector_list(rot: np.ndarray, scale: float = 1.0) -> list[float]:
-    """rotation_vector as three floats, each divided by ``scale`` (1/DEG: degrees). In plain
-    floats, the same IEEE operations as numpy's: this runs every control period."""
-    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rot.tolist()
+    """rotation_vector as three floats, each divided by ``scale`` (1/DEG: degrees)."""
+    return rotation_vector_rows(rot.tolist(), scale)
+
+
+def rotation_vector_rows(rows: list[list[float]], scale: float = 1.0) -> list[float]:
+    """rotation_vector_list of a rotation given as three rows of floats. In plain floats, the
+    same IEEE operations as numpy's: this runs every control period."""
+    (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rows
     cos_a = max(-1.0, min(1.0, (r00 + r11 + r22 - 1.0) / 2.0))
     angle = math.acos(cos_a)
     a0, a1, a2 = r21 - r12, r02 - r20, r10 - r01
@@ -189,7 +194,7 @@ def rotation_vector_list(rot: np.ndarray, scale: float = 1.0) -> list[float]:
         v = [a0 / 2.0, a1 / 2.0, a2 / 2.0]
     elif math.pi - angle < 1e-6:
         # near 180°: the axis from the symmetric part
-        m = (rot + np.eye(3)) / 2.0
+        m = (np.array(rows) + np.eye(3)) / 2.0
         k = int(np.argmax(np.diag(m)))
         v = (m[:, k] / math.sqrt(max(m[k, k], 1e-12)) * angle).tolist()
     else:

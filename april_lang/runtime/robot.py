@@ -11,6 +11,9 @@ Every motion runs as a sequence of control periods (``period_ms``, 1..28; defaul
     the motion computes and sends its command (joint set-point or ALTER twist);
     end_period:   the backend steps one period.
 
+CompMove runs the same steps in its own loop (compmove.py: its readings folded with its law,
+without a Sample), through period_checks, write_period_row and check_force.
+
 Safety stops (OverForce, ContactLost, OutOfReach, JointLimit) leave the arm held and
 still; with Tolerate(FALSE) they then raise SafetyStop, with Tolerate(TRUE) the motion
 ends with that Status.
@@ -60,7 +63,7 @@ class Sample:
 
     t: float
     q: np.ndarray  # rad
-    qd: np.ndarray | None  # rad/s; None when the motion did not ask (MotionContext.sample_qd)
+    qd: np.ndarray | None  # rad/s; None when not sampled
     flange: np.ndarray  # 4×4, mm
     wrench: np.ndarray  # sensor frame, gravity-compensated and tared, N / N·m
     ir: np.ndarray | None  # mm (NO_ECHO where nothing), None when not sampled
@@ -78,9 +81,6 @@ class MotionContext:
     frame: np.ndarray  # the trace frame relative to the flange, mm (compliance frame, else the tool)
     sample_prox: bool  # sample the IR sensors and the ultrasound each period
     cms: np.ndarray  # 6×6: sensor-frame wrench -> trace frame
-    # sample the joint velocities each period (CompMove reads them itself, near a limit only:
-    # a backend read saved per period)
-    sample_qd: bool = True
     # the Robot's force_cms when cms equals it (the compliance frame is the ForceRef): the
     # period's force is then its trace-frame wrench too, one product fewer per period
     same_as_force: np.ndarray | None = None
@@ -137,7 +137,7 @@ class Robot:
         self.q_set = backend.joint_positions().copy()
         self.force_cms = self.wrench_to(self.sensor_in_flange_mm)
         self.motion = self.context("Idle", self.tool_mm, False)
-        self.prev_force: np.ndarray | None = None
+        self.prev_force: list[float] | None = None  # the last period's over-force wrench
         # Set by the REPL's Ctrl-C handler (another thread): the next control period stops
         # the arm as a safety stop does and raises RuntimeFault("interrupted").
         self.interrupt = threading.Event()
@@ -146,6 +146,19 @@ class Robot:
     # ================================================================ the period loop
 
     def begin_period(self, name: str) -> Sample:
+        self.period_checks(name)
+        motion = self.motion
+        sample = self.sample(motion.sample_prox or self.trace_sensors)
+        force = self.force_cms @ sample.wrench
+        same = motion.same_as_force is not None and motion.same_as_force is self.force_cms
+        sample.frame_wrench = force if same else motion.cms @ sample.wrench
+        if self.trace is not None:
+            self.write_row(sample, name, "")
+        sample.stop = self.check_force(force.tolist())
+        return sample
+
+    def period_checks(self, name: str) -> None:
+        """The checks that open every period: an interrupt (Ctrl-C) and the step budget."""
         if self.interrupt.is_set():
             self.interrupt.clear()
             self._halt_arm(name, "Interrupted", row_written=False)
@@ -156,18 +169,15 @@ class Robot:
             self._halt_arm(name, "MaxSteps", row_written=False)
             self.flush()
             raise RuntimeFault(f"the run reached the --max-steps limit of {self.max_steps} control periods")
-        motion = self.motion
-        sample = self.sample(motion.sample_prox or self.trace_sensors, motion.sample_qd)
-        force = self.force_cms @ sample.wrench
-        same = motion.same_as_force is not None and motion.same_as_force is self.force_cms
-        sample.frame_wrench = force if same else motion.cms @ sample.wrench
-        if self.trace is not None:
-            self.write_row(sample, name, "")
+
+    def check_force(self, force: list[float]) -> Status | None:
+        """Over-force on this period's wrench in the force frame (after the trace row): the
+        OverForce stop's Status when tolerated (SafetyStop otherwise), else None."""
         over = self.over_force(force)
         self.prev_force = force
         if over is not None:
-            sample.stop = self.safety_stop(Status.OverForce, over)
-        return sample
+            return self.safety_stop(Status.OverForce, over)
+        return None
 
     def end_period(self) -> None:
         self.steps += 1
@@ -188,15 +198,34 @@ class Robot:
         b = self.backend
         flange_m = b.flange_pose()
         wrench = self.force_reader.compensated(b.read_force(), flange_m)
-        ir = us = None
-        if with_prox:
-            ir = self.prox_reader.distances(b.read_ir())
-            u = b.read_ultrasound()
-            us = NO_ECHO if u is None else u * 1000.0
+        ir, us = self.sample_prox() if with_prox else (None, None)
         flange = flange_m.copy()  # frames.from_si, without its checks: this runs every period
         flange[:3, 3] /= frames.MM
         qd = b.joint_velocities() if with_qd else None
         return Sample(b.time(), b.joint_positions(), qd, flange, wrench, ir, us)
+
+    def sample_prox(self) -> tuple[np.ndarray, float]:
+        """(IR distances mm, ultrasound mm), NO_ECHO where nothing reflects."""
+        ir = self.prox_reader.distances(self.backend.read_ir())
+        u = self.backend.read_ultrasound()
+        return ir, NO_ECHO if u is None else u * 1000.0
+
+    def write_period_row(
+        self,
+        name: str,
+        flange_m: np.ndarray,
+        raw: np.ndarray,
+        q: np.ndarray,
+        ir: np.ndarray | None,
+        us: float | None,
+    ) -> None:
+        """The trace row of a period whose motion read the backend itself (CompMove's loop),
+        from those readings: the same cells, computed as begin_period's row computes them."""
+        flange = flange_m.copy()
+        flange[:3, 3] /= frames.MM
+        wrench = self.force_reader.compensated(raw, flange_m)
+        sample = Sample(self.backend.time(), q, None, flange, wrench, ir, us, self.motion.cms @ wrench)
+        self.write_row(sample, name, "")
 
     def wrench_to(self, frame_in_flange: np.ndarray) -> np.ndarray:
         """cMs: the 6×6 taking a sensor-frame wrench to a frame fixed to the flange (mm)."""
@@ -205,7 +234,7 @@ class Robot:
     def context(self, name: str, frame: np.ndarray, sample_prox: bool) -> MotionContext:
         cms = self.wrench_to(frame)
         same = self.force_cms if np.array_equal(cms, self.force_cms) else None
-        return MotionContext(name, frame, sample_prox, cms, True, same)
+        return MotionContext(name, frame, sample_prox, cms, same)
 
     def write_row(self, sample: Sample, name: str, status: str) -> None:
         if self.trace is None:
@@ -217,13 +246,31 @@ class Robot:
             sample.t, pose, wrench, sample.ir, sample.us, name, self.source_line, status, np.degrees(sample.q)
         )
 
-    def over_force(self, force: np.ndarray) -> str | None:
+    def over_force(self, force: list[float]) -> str | None:
         """A message when a component is over its limit now, or will be after one more period
         growing as it grew in the last one."""
         # in plain floats (the same IEEE operations as numpy's, a fraction of the calls' cost)
-        now = force.tolist()
-        before = now if self.prev_force is None else self.prev_force.tolist()  # no growth yet
-        for i, (f, p, limit) in enumerate(zip(now, before, self.limit_list, strict=True)):
+        before = force if self.prev_force is None else self.prev_force  # no growth yet
+        # all twelve bounds at once first, unrolled: this runs every period, mostly far below
+        f0, f1, f2, f3, f4, f5 = force
+        p0, p1, p2, p3, p4, p5 = before
+        l0, l1, l2, l3, l4, l5 = self.limit_list
+        if (
+            abs(f0) <= l0
+            and abs(f1) <= l1
+            and abs(f2) <= l2
+            and abs(f3) <= l3
+            and abs(f4) <= l4
+            and abs(f5) <= l5
+            and abs(2.0 * f0 - p0) <= l0
+            and abs(2.0 * f1 - p1) <= l1
+            and abs(2.0 * f2 - p2) <= l2
+            and abs(2.0 * f3 - p3) <= l3
+            and abs(2.0 * f4 - p4) <= l4
+            and abs(2.0 * f5 - p5) <= l5
+        ):
+            return None
+        for i, (f, p, limit) in enumerate(zip(force, before, self.limit_list, strict=True)):
             if abs(f) > limit or abs(2.0 * f - p) > limit:
                 unit = "N" if i < 3 else "N·m"
                 name = ("fx", "fy", "fz", "mx", "my", "mz")[i]
@@ -279,12 +326,9 @@ class Robot:
             self.refused_message = result.message
         return result.q
 
-    def run_motion(
-        self, name: str, frame: np.ndarray, sample_prox: bool, body, sample_qd: bool = True
-    ) -> Status:
+    def run_motion(self, name: str, frame: np.ndarray, sample_prox: bool, body) -> Status:
         """Run one motion; its Status becomes Status()."""
         self.motion = self.context(name, frame, sample_prox)
-        self.motion.sample_qd = sample_qd
         self.prev_force = None
         try:
             status = body()
@@ -428,7 +472,7 @@ class Robot:
         if self.trace is not None:
             self.trace.setpoint = setpoint  # the trace's setpoint columns
         try:
-            return self.run_motion("CompMove", move.ref, prox, move.run, sample_qd=False)
+            return self.run_motion("CompMove", move.ref, prox, move.run)
         finally:
             if self.trace is not None:
                 self.trace.setpoint = None

@@ -55,6 +55,13 @@ class ForceReader:
         load = np.array([f0, f1, f2, c1 * f2 - c2 * f1, c2 * f0 - c0 * f2, c0 * f1 - c1 * f0])
         return raw - load - self.bias
 
+    def load_matrix(self) -> np.ndarray:
+        """6×3 L with compensated(raw, flange) = raw − L·z − bias, z the world's +Z in flange
+        axes (the third row of the flange's rotation): load_wrench as a linear map, which a
+        control loop folds with its other constant maps (one product per period)."""
+        rs_t = self.sensor_rot.T  # z in sensor axes is Rsᵀ·z
+        return (self.tool.mass * -GRAVITY[2]) * np.vstack([rs_t, frames.skew(self.tool.com) @ rs_t])
+
     def tare(self, raw: np.ndarray, flange: np.ndarray) -> None:
         self.bias = np.zeros(6)
         self.bias = self.compensated(raw, flange)
