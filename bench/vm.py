@@ -68,8 +68,10 @@ def geometric_mean(values: list[float]) -> float:
 def startup(repeat: int) -> None:
     april_t, _ = best_of([*april_command(), str(HELLO)], repeat)
     python_t, _ = best_of([sys.executable, "-c", "pass"], repeat)
-    print(f"\nstart-up: april run programs/hello.april {april_t:.3f} s, "
-          f"python -c pass {python_t:.3f} s ({april_t / python_t:.1f}x)")
+    print(
+        f"\nstart-up: april run programs/hello.april {april_t:.3f} s, "
+        f"python -c pass {python_t:.3f} s ({april_t / python_t:.1f}x)"
+    )
     gm2 = shutil.which("gm2")
     if gm2 is None:
         print("start-up: gm2 is not installed; skipping the gm2 comparison")
@@ -84,8 +86,10 @@ def startup(repeat: int) -> None:
             run_t, _ = timed([str(Path(work) / "hello")], cwd=Path(work))
             times.append(compile_t + run_t)
         gm2_t = min(times)
-    print(f"start-up: gm2 compile + run of the same program {gm2_t:.3f} s "
-          f"(april is {april_t / gm2_t:.2f}x of that)")
+    print(
+        f"start-up: gm2 compile + run of the same program {gm2_t:.3f} s "
+        f"(april is {april_t / gm2_t:.2f}x of that)"
+    )
 
 
 def main() -> None:

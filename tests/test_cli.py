@@ -90,6 +90,7 @@ def test_plot_without_matplotlib_is_a_clear_usage_error(tmp_path, monkeypatch):
     import importlib.util
 
     real_find_spec = importlib.util.find_spec
+
     def find_spec(name, *args):
         return None if name == "matplotlib" else real_find_spec(name, *args)
 

@@ -100,9 +100,7 @@ def test_an_error_does_not_end_the_session(tmp_path: Path) -> None:
 
 def test_an_error_inside_an_earlier_procedure_shows_that_procedures_line(tmp_path):
     script = (
-        "VAR a: ARRAY [1..3] OF INTEGER;\n"
-        "PROCEDURE Poke(k: INTEGER); BEGIN a[k] := 0 END Poke;\n"
-        "Poke(7);\n"
+        "VAR a: ARRAY [1..3] OF INTEGER;\nPROCEDURE Poke(k: INTEGER); BEGIN a[k] := 0 END Poke;\nPoke(7);\n"
     )
     run = repl_pipe(script, tmp_path)
     assert run.returncode == 0

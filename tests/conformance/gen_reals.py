@@ -26,7 +26,7 @@ def leaf(rng: random.Random) -> Expr:
     if rng.random() < 0.65:
         name = rng.choice(sorted(VARS))
         return name, lambda: VARS[name]
-    value = rng.choice([0.5, 2.0, 3.0, 0.25, 10.0, 1.0E-2, 1.5E3, 12.75])
+    value = rng.choice([0.5, 2.0, 3.0, 0.25, 10.0, 1.0e-2, 1.5e3, 12.75])
     text = repr(value).upper() if "e" in repr(value) else repr(value)
     return text, lambda: value
 
