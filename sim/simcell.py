@@ -191,17 +191,23 @@ class SimCell:
         return self._tool_pose
 
     def _flange_now(self) -> np.ndarray:
-        """The flange's frame (world) this tick, once per tick, however many sensors ask.
-        Asked of pybullet rather than derived from the tool link's frame (FINGER_TIP back
-        along its +Z): the two differ by ~1e-8 m, and a long closed-loop run (a contour
-        following) amplifies even that into a different trajectory; this keeps it the same."""
+        """The flange's frame (world) this tick, once per tick, however many sensors ask:
+        the tool link's frame (fetched after every step) moved FINGER_TIP back along its +Z,
+        the two links being rigidly joined with the same axes. (Asking pybullet for the
+        flange link's state costs twice as much, on every control period; the two agree to
+        5e-8 m.)"""
         if self._flange_tick != self._ticks:
-            # no forward kinematics asked: fetching the tool link's state (after every step and
-            # reset) has just computed every link's frame, and pybullet keeps them
-            state = pb.getLinkState(
-                self.arm, self.flange_link, computeForwardKinematics=0, physicsClientId=self.client
+            r0, r1, r2, r3, r4, r5, r6, r7, r8 = pb.getMatrixFromQuaternion(self._state[5])
+            (x, y, z), back = self._state[4], _TOOL_Z
+            self._flange = np.array(
+                [
+                    [r0, r1, r2, x - back * r2],
+                    [r3, r4, r5, y - back * r5],
+                    [r6, r7, r8, z - back * r8],
+                    _BOTTOM_ROW,
+                ]
             )
-            self._flange, self._flange_tick = _pose(state[4], state[5]), self._ticks
+            self._flange_tick = self._ticks
         return self._flange
 
     # ---------------------------------------------------------- arm state
