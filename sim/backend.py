@@ -110,6 +110,11 @@ class RobotBackend(Protocol):
         is the load's gravity wrench, tool_gravity_wrench(equipped(), R) (−m·g in sensor axes:
         with the tool pointing down, fz = −m·9.81)."""
 
+    def inertia_window(self) -> float:
+        """s: read_force's inertial part, m·a of the load, is the load's mean acceleration
+        over this last span (0 for a sensor that reads it instantly). A controller that
+        removes the load's inertia from the reading uses the same mean of what it commanded."""
+
     def read_ir(self) -> np.ndarray:
         """Raw IR readings (6,), in IR_NAMES order, in the sensor's own output unit
         (a received intensity, 0 when nothing reflects). Rays are cast only here."""

@@ -126,7 +126,9 @@ class SimCell:
         self._contact = ContactElement(Obstacles(self.cell.boxes), _tool_spheres("peg"))
         self._last_contact: ContactResult | None = None
         self._state = self._tool_state()  # fetched after every step: the pose the next tick starts from
-        self._velocities = [_STILL] * (ACCEL_WINDOW + 1)  # the tool link's last velocities, a ring
+        # the tool link's last linear (of its centre of mass) and angular velocities, rings
+        self._velocities = [_STILL] * (ACCEL_WINDOW + 1)
+        self._spins = [_STILL] * (ACCEL_WINDOW + 1)
         self._tool_visual = -1
         self._ticks = 0
         self._tool_pose, self._pose_tick = np.eye(4), -1
@@ -164,7 +166,8 @@ class SimCell:
         pb.stepSimulation(physicsClientId=self.client)
         self._ticks += 1
         self._state = self._tool_state()
-        self._velocities[self._ticks % (ACCEL_WINDOW + 1)] = self._state[6]
+        slot = self._ticks % (ACCEL_WINDOW + 1)
+        self._velocities[slot], self._spins[slot] = self._state[6], self._state[7]
         if self._gui and self._ticks % _GUI_REFRESH_TICKS == 0:
             self._place_tool_visual()
 
@@ -250,6 +253,7 @@ class SimCell:
         self.servo.command(q)
         self._state = self._tool_state()
         self._velocities = [_STILL] * (ACCEL_WINDOW + 1)
+        self._spins = [_STILL] * (ACCEL_WINDOW + 1)
         self._last_contact = None
         self._pose_tick = self._flange_tick = -1
 
@@ -262,6 +266,11 @@ class SimCell:
             raise ValueError(f"unknown tool {name!r}; the changer holds {', '.join(TOOL_NAMES)}")
         self._tool = self._tools[name]
         self._tool_com = self._tool.com.tolist()
+        # the load's centre of mass (gripper + tool) from the tool link's, in the tool link's
+        # frame: the sensor frame has the tool link's axes, its origin _SENSOR_Z_IN_TOOL along z
+        cx, cy, cz = self._tool_com
+        lx, ly, lz = self._state[2]  # the tool link's inertial origin, fixed by the URDF
+        self._com_from_link = [cx - lx, cy - ly, cz + _SENSOR_Z_IN_TOOL - lz]
         mass = self._tool.mass - P.GRIPPER_LOAD_MASS
         pb.changeDynamics(self.arm, self.tool_link, mass=max(mass, 1e-4), physicsClientId=self.client)
         self._contact.set_spheres(_tool_spheres(name))
@@ -287,9 +296,9 @@ class SimCell:
         # plain floats: a read of the sensor is on the hot path and numpy's per-call cost
         # dominates on three numbers. The sensor's axes are the tool link's.
         m, (gx, gy, gz) = self._tool.mass, _GRAVITY
-        ax, ay, az = self._load_acceleration()
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = rotation = pb.getMatrixFromQuaternion(self._state[5])
+        ax, ay, az = self._load_acceleration(rotation)
         wx, wy, wz = m * (ax - gx), m * (ay - gy), m * (az - gz)
-        r0, r1, r2, r3, r4, r5, r6, r7, r8 = pb.getMatrixFromQuaternion(self._state[5])
         force = [r0 * wx + r3 * wy + r6 * wz, r1 * wx + r4 * wy + r7 * wz, r2 * wx + r5 * wy + r8 * wz]
         wrench = force + cross3(self._tool_com, force)
         contact = self._last_contact
@@ -313,20 +322,36 @@ class SimCell:
             wrench[5] -= r2 * mx + r5 * my + r8 * mz
         return np.array(wrench)
 
-    def _load_acceleration(self) -> tuple[float, float, float]:
-        """Linear acceleration of the tool link's centre of mass, the mean over the last
-        ACCEL_WINDOW ticks (a finite difference of pybullet's velocities, which jitter by
-        a fraction of a mm/s from tick to tick; the load is rigid with the tool link, and
-        the rotational part, ω̇ × r, is left out: it is small at the load's short lever)."""
+    def _load_acceleration(self, rotation: tuple) -> tuple[float, float, float]:
+        """Linear acceleration (world) of the load's centre of mass, rigid with the tool link:
+        a = a_link + α × r + ω × (ω × r), r from the tool link's centre of mass to the load's
+        (85 mm with the peg: the gripper is most of the load, so a turn about the peg's tip
+        moves the load's centre four times as far as the tool link's). a_link and α are the
+        means over the last ACCEL_WINDOW ticks (finite differences of pybullet's velocities,
+        which jitter by a fraction of a mm/s from tick to tick). ``rotation``: the tool
+        link's, by rows. The load's rotational inertia about its own centre is left out."""
         window = min(ACCEL_WINDOW, self._ticks)
         if window == 0:
             return _STILL
         now, then = self._ticks % (ACCEL_WINDOW + 1), (self._ticks - window) % (ACCEL_WINDOW + 1)
         (x, y, z), (x0, y0, z0), span = self._velocities[now], self._velocities[then], window * self._tick
-        return (x - x0) / span, (y - y0) / span, (z - z0) / span
+        (p, q, s), (p0, q0, s0) = self._spins[now], self._spins[then]
+        bx, by, bz = (p - p0) / span, (q - q0) / span, (s - s0) / span  # α
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = rotation
+        dx, dy, dz = self._com_from_link
+        rx, ry, rz = r0 * dx + r1 * dy + r2 * dz, r3 * dx + r4 * dy + r5 * dz, r6 * dx + r7 * dy + r8 * dz
+        ux, uy, uz = q * rz - s * ry, s * rx - p * rz, p * ry - q * rx  # ω × r
+        return (
+            (x - x0) / span + (by * rz - bz * ry) + (q * uz - s * uy),
+            (y - y0) / span + (bz * rx - bx * rz) + (s * ux - p * uz),
+            (z - z0) / span + (bx * ry - by * rx) + (p * uy - q * ux),
+        )
 
     def read_force(self) -> np.ndarray:
         return self._ft.read(self.true_wrench())
+
+    def inertia_window(self) -> float:
+        return ACCEL_WINDOW * self._tick
 
     def read_ir(self) -> np.ndarray:
         rays, client, flange = self._ir_rays, self.client, self._flange_now()

@@ -245,6 +245,30 @@ def test_the_load_s_inertia_shows_when_the_arm_accelerates(sim):
     assert impulse == pytest.approx(sim.equipped().mass * v, rel=0.1)
 
 
+def test_the_load_s_inertia_shows_when_the_gripper_turns_about_the_tip(sim):
+    """Starting to turn at ω about the peg's tip, the reading beyond the gravity load
+    integrates to m·(ω × r) with r from the tip to the load's centre of mass (the gripper's
+    mostly, 112 mm up the flange axis), not to the tool link's (28 mm): the load is rigid."""
+    sim.reset_joints(tip_pose_joints(sim, (0.6, -0.15, 0.6)))
+    sim.step(0.05)
+    flange, tool = sim.flange_pose(), sim.equipped()
+    tip = (flange @ tool.tip)[:3, 3]
+    com = (flange @ sim.sensor_frame() @ np.append(tool.com, 1.0))[:3]
+    w = np.array([0.3, 0.0, 0.0])  # rad/s about the world's x, through the tip
+    sim.command_cartesian_velocity(np.concatenate([np.cross(w, flange[:3, 3] - tip), w]))
+    impulse = np.zeros(3)
+    for _ in range(60):
+        sim.step(0.001)
+        r = sensor_rotation(sim)
+        extra = sim.true_wrench()[:3] - tool_gravity_wrench(tool, r)[:3]
+        impulse += (r @ extra) * 0.001
+    sim.hold()
+    sim.step(0.1)
+    expected = tool.mass * np.cross(w, com - tip)
+    assert np.linalg.norm(expected) > 0.02  # 0.73 kg at 0.3 rad/s and 112 mm: 0.025 N·s
+    assert np.allclose(impulse, expected, atol=0.1 * np.linalg.norm(expected))
+
+
 def test_pressing_too_hard_saturates_the_reading_at_the_rated_force(sim):
     x, y = BARE_TABLE
     settle_at(sim, (x, y, TABLE_TOP + 0.002), 0.1)

@@ -145,7 +145,13 @@ class CompMove:
         self.gone_for = 0.0
         self.elapsed = 0.0
         self.twist = [0.0] * 6  # the flange twist commanded now (world axes, SI)
-        self.accel = [0.0] * 6  # its change per second over the last tick
+        # the commanded acceleration the load's inertia is worked from: the twist's mean change
+        # per second over the last `window` ticks, the span over which the wrist sensor's
+        # reading averages the load's acceleration (RobotBackend.inertia_window; set by run)
+        self.accel = [0.0] * 6
+        self.window = 1
+        self.recent = [[0.0] * 6]  # the twists commanded in the last `window` ticks, a ring
+        self.slot = 0  # where the oldest of them is
         # set by run: the servo tick, the filter's gain per tick, the ALTER channel
         self.tick = self.twist_gain = 0.0
         self.command = robot.backend.command_cartesian_velocity
@@ -178,6 +184,9 @@ class CompMove:
         ticks = max(1, int(round(period / tick)))  # as Robot.end_period_interpolated steps
         self.tick, self.twist_gain = tick, min(1.0, tick / TWIST_SMOOTHING)
         self.command = backend.command_cartesian_velocity
+        window = getattr(backend, "inertia_window", None)
+        self.window = max(1, int(round(window() / tick))) if callable(window) else 1
+        self.recent, self.slot = [[0.0] * 6 for _ in range(self.window)], 0  # from rest
         matrix = self.period_matrix()
         # the compliance-frame twist -> the flange's, in flange axes (rotated to the world below)
         to_flange = frames.twist_rotation(self.ref[:3, :3]) @ self.to_flange
@@ -197,6 +206,7 @@ class CompMove:
             if robot.trace is not None:
                 robot.write_period_row("CompMove", flange_m, raw, q, ir, us)
             rows = flange_m.tolist()
+            self.accel = self.mean_acceleration()
             out = matrix.dot(np.array(raw.tolist() + self.period_inputs(rows))).tolist()
             stop = robot.check_force(out[:6])
             if stop is not None:
@@ -244,7 +254,7 @@ class CompMove:
 
     def period_inputs(self, rows: list[list[float]]) -> list[float]:
         """The period's inputs after the reading: z, the world's +Z in flange axes (the
-        gravity load), the commanded acceleration (a, α) of the last tick in flange axes (the
+        gravity load), the commanded acceleration (a, α) over the sensor's inertia window in flange axes (the
         inertial wrench), and 1 (the constant terms); ``rows`` the flange pose's, m."""
         (r00, r01, r02, _), (r10, r11, r12, _), (r20, r21, r22, _), _ = rows
         a0, a1, a2, b0, b1, b2 = self.accel
@@ -351,10 +361,16 @@ class CompMove:
             k * (g4 - t4),
             k * (g5 - t5),
         )
+        self.recent[self.slot] = self.twist  # the ring keeps the last `window` twists
+        self.slot = (self.slot + 1) % self.window
         self.twist = twist = [t0 + s0, t1 + s1, t2 + s2, t3 + s3, t4 + s4, t5 + s5]
-        h = self.tick  # the flange's commanded acceleration during this tick: step / tick
-        self.accel = [s0 / h, s1 / h, s2 / h, s3 / h, s4 / h, s5 / h]
         self.command(np.array(twist))
+
+    def mean_acceleration(self) -> list[float]:
+        """The commanded twist's mean change per second over the last `window` ticks (world
+        axes, SI): with one tick, the filter's last step / tick."""
+        h = self.window * self.tick
+        return [(now - then) / h for now, then in zip(self.twist, self.recent[self.slot], strict=True)]
 
     # ---------------------------------------------------------------- conditions
 
