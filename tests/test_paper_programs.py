@@ -1,7 +1,8 @@
 """The paper's programs (programs/table1a.april, fig4a.april, ...) run through `april run --trace`
-as a user would, at control periods of 4 ms and 28 ms; behaviour is measured from the trace CSV
-(SPEC §5), the golden output and status from the files beside each program (docs/testing.md),
-plus NAME.stderr, the expected standard error, which tests/test_programs.py does not read.
+as a user would, at control periods of 4 ms and 28 ms (Table 1(a) also at 1 ms); behaviour is
+measured from the trace CSV (SPEC §5), the golden output and status from the files beside each
+program (docs/testing.md), plus NAME.stderr, the expected standard error, which
+tests/test_programs.py does not read.
 
 Every (program, period) runs once per module: the fixture starts all runs at once on a pool of
 two workers (the CI machine has two cores) and each test waits for the runs it reads.
@@ -29,6 +30,9 @@ cell = pytest.importorskip("sim.cell")
 REPO = Path(__file__).resolve().parents[1]
 PROGRAMS = REPO / "programs"
 PERIODS = (4, 28)
+# Table 1(a) also at 1 ms, the fastest period (issue 4: the default gains are stable from 1 to
+# 28 ms; bench/control.py times this run)
+TABLE1A_PERIODS = (1, *PERIODS)
 TIMEOUT_S = 300
 
 # the contour and the hole in the world, mm (docs/workcell.md; sim/cell.py)
@@ -75,7 +79,7 @@ SPEC_COLUMNS = [
 
 # what runs, and at which periods (the golden output is checked at the period of NAME.args)
 RUNS = {
-    "table1a": PERIODS,
+    "table1a": TABLE1A_PERIODS,
     "table1b": PERIODS,
     "fig4a": PERIODS,
     "fig4b": PERIODS,
@@ -287,7 +291,7 @@ def test_the_same_program_and_seed_give_the_same_output_and_trace(runs):
 # ---------------------------------------------------------------- Table 1(a): contact following
 
 
-@pytest.mark.parametrize("period", PERIODS)
+@pytest.mark.parametrize("period", TABLE1A_PERIODS)
 def test_table1a_keeps_5_newtons_over_the_whole_profile(runs, period):
     run = runs.get("table1a", period)
     assert run.status == 0, run.stderr
