@@ -321,7 +321,6 @@ def test_gravity_compensation_in_several_orientations(cell, tmp_path):
 
 def test_joint_limit_is_caught_when_a_joint_runs_into_it(cell, tmp_path):
     from april_lang.runtime.compmove import CompMove
-    from april_lang.runtime.robot import Sample
 
     robot = fresh_robot(cell, tmp_path, 28)
     move = CompMove(
@@ -329,11 +328,10 @@ def test_joint_limit_is_caught_when_a_joint_runs_into_it(cell, tmp_path):
     )
     q = robot.upper.copy() - np.radians(0.5)
     q[:4] = 0.0
-    toward = Sample(0.0, q, np.array([0, 0, 0, 0, 0.1, 0]), robot.here(), np.zeros(6), None, None)
-    away = Sample(0.0, q, np.array([0, 0, 0, 0, -0.1, 0]), robot.here(), np.zeros(6), None, None)
-    status, message = move.safety(toward, np.zeros(6))
+    toward, away = np.array([0, 0, 0, 0, 0.1, 0]), np.array([0, 0, 0, 0, -0.1, 0])
+    status, message = move.safety([0.0] * 6, q, toward)
     assert status == Status.JointLimit and "joint 5" in message
-    assert move.safety(away, np.zeros(6)) is None
+    assert move.safety([0.0] * 6, q, away) is None
     robot.close()
 
 

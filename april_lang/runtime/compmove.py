@@ -33,7 +33,7 @@ from april_lang.runtime.values import (
 )
 
 if TYPE_CHECKING:
-    from april_lang.runtime.robot import Robot, Sample
+    from april_lang.runtime.robot import Robot
 
 REACHED_MM = 0.5  # Reached(axis): within 0.5 mm (translational axes) ...
 REACHED_DEG = 0.5  # ... or 0.5° (rotational axes) of the target's coordinate
@@ -213,9 +213,7 @@ class CompMove:
                 return stop
             fc = out[6:12]  # Fc = cMs·Fs less the load's inertia
             error = self.target_error(rows)
-            safety = self.contact_lost(fc) if self.contact_rows else None
-            if safety is None:
-                safety = self.joint_check(q, None)
+            safety = self.safety(fc, q)
             if safety is not None:
                 return robot.safety_stop(*safety)
             ended = self.ended(self.end, error, fc, ir)
@@ -254,7 +252,7 @@ class CompMove:
 
     def period_inputs(self, rows: list[list[float]]) -> list[float]:
         """The period's inputs after the reading: z, the world's +Z in flange axes (the
-        gravity load), the commanded acceleration (a, α) over the sensor's inertia window in flange axes (the
+        gravity load), the commanded acceleration (a, α) of self.accel in flange axes (the
         inertial wrench), and 1 (the constant terms); ``rows`` the flange pose's, m."""
         (r00, r01, r02, _), (r10, r11, r12, _), (r20, r21, r22, _), _ = rows
         a0, a1, a2, b0, b1, b2 = self.accel
@@ -275,8 +273,9 @@ class CompMove:
         """6×6: the flange's acceleration (a, α) in flange axes -> what the load's own
         acceleration adds to the reading (sensor frame), the load as a point mass at its
         centre of mass: f = m·a_com, m = com × f (the sensor reads m·(a − g)), a_com = a + α × r
-        with r the com from the flange origin (m). The controller knows the acceleration it
-        commanded in the last tick; the centripetal ω × (ω × r) is left out (< 0.04 N at 30°/s)."""
+        with r the com from the flange origin (m). The acceleration is what the controller
+        commanded (mean_acceleration); the centripetal ω × (ω × r) is left out (< 0.04 N at
+        30°/s)."""
         rs_t = self.sensor_rot_t  # flange axes -> sensor axes
         at_com = np.hstack([np.eye(3), -frames.skew(self.com_in_flange)])  # a + α × r = a − r × α
         return self.load_mass * np.vstack([rs_t, frames.skew(self.load_com) @ rs_t]) @ at_com
@@ -391,10 +390,13 @@ class CompMove:
             return self.ended(end.first, error, fc, ir) or self.ended(end.second, error, fc, ir)
         raise TypeError(f"not an end condition: {end!r}")
 
-    def safety(self, sample: Sample, fc: np.ndarray) -> tuple[Status, str] | None:
-        """The period's safety conditions after over-force: contact loss, joint limits."""
-        lost = self.contact_lost(fc.tolist()) if self.contact_rows else None
-        return lost if lost is not None else self.joint_check(sample.q, sample.qd)
+    def safety(
+        self, fc: list[float], q: np.ndarray, qd: np.ndarray | None = None
+    ) -> tuple[Status, str] | None:
+        """The period's safety conditions after over-force: contact loss, joint limits
+        (qd None: read from the backend, only when a joint is past its margin)."""
+        lost = self.contact_lost(fc) if self.contact_rows else None
+        return lost if lost is not None else self.joint_check(q, qd)
 
     def contact_lost(self, fc: list[float]) -> tuple[Status, str] | None:
         """ContactLost once contact was made and the force stayed gone for CONTACT_LOSS_TIME."""

@@ -175,17 +175,13 @@ def shift_twist_point(twist: np.ndarray, offset: np.ndarray) -> np.ndarray:
 
 def rotation_vector(rot: np.ndarray) -> np.ndarray:
     """Axis·angle (radians) of a rotation matrix."""
-    return np.array(rotation_vector_list(rot))
-
-
-def rotation_vector_list(rot: np.ndarray, scale: float = 1.0) -> list[float]:
-    """rotation_vector as three floats, each divided by ``scale`` (1/DEG: degrees)."""
-    return rotation_vector_rows(rot.tolist(), scale)
+    return np.array(rotation_vector_rows(rot.tolist()))
 
 
 def rotation_vector_rows(rows: list[list[float]], scale: float = 1.0) -> list[float]:
-    """rotation_vector_list of a rotation given as three rows of floats. In plain floats, the
-    same IEEE operations as numpy's: this runs every control period."""
+    """rotation_vector of a rotation given as three rows of floats, each component divided by
+    ``scale`` (1/DEG: degrees). In plain floats, the same IEEE operations as numpy's: this
+    runs every control period."""
     (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rows
     cos_a = max(-1.0, min(1.0, (r00 + r11 + r22 - 1.0) / 2.0))
     angle = math.acos(cos_a)
