@@ -22,10 +22,14 @@ END Hello.
 """
 
 
-def april(*argv: str, cwd: Path | None = None) -> subprocess.CompletedProcess[str]:
+def april(
+    *argv: str, cwd: Path | None = None, env: dict[str, str] | None = None
+) -> subprocess.CompletedProcess[str]:
+    """`python -m april_lang ARGV...`; env: variables added to this process's environment."""
     return subprocess.run(
         [sys.executable, "-m", "april_lang", *argv],
         capture_output=True, text=True, timeout=120, cwd=cwd, stdin=subprocess.DEVNULL,
+        env={**os.environ, **env} if env else None,
     )  # fmt: skip
 
 
@@ -200,3 +204,41 @@ def test_sweep_output_into_a_missing_folder_is_a_usage_error(
     assert result.returncode == 2
     assert result.stdout == ""
     assert f"april: {option} {target}: the folder {target.parent} does not exist" in result.stderr
+
+
+DELAY = """MODULE Wait;
+FROM Robot IMPORT Delay;
+BEGIN
+  Delay(0.1)
+END Wait.
+"""
+
+
+@pytest.mark.parametrize(
+    ("plot", "env", "message"),
+    [
+        # matplotlib itself fails (a bad backend named in the environment)
+        ("plot.png", {"MPLBACKEND": "no_such_backend"}, "cannot draw the plot"),
+        # the plot is drawn, the device it is copied into is full (its trace goes to the temp folder)
+        ("/dev/full", {}, "cannot write the plot /dev/full: No space left on device"),
+    ],
+)
+def test_a_failing_plot_is_an_error_that_leaves_nothing_behind(
+    plot: str, env: dict[str, str], message: str, tmp_path: Path
+) -> None:
+    """The trace a plot is drawn from is temporary: a plot that fails leaves it nowhere (not in
+    the temp folder, not beside the plot), the run's exit status says the plot is lost, and no
+    "robot shutdown failed" hides what went wrong."""
+    if plot == "/dev/full" and not os.path.exists("/dev/full"):
+        pytest.skip("no /dev/full on this system")
+    temp = tmp_path / "tmp"
+    temp.mkdir()
+    work = tmp_path / "work"
+    work.mkdir()
+    (work / "wait.april").write_text(DELAY)
+    result = april("run", "wait.april", "--plot", plot, cwd=work, env={**env, "TMPDIR": str(temp)})
+    assert result.returncode == 3, result.stderr
+    assert f"april: error: {message}" in result.stderr
+    assert "shutdown failed" not in result.stderr and "Traceback" not in result.stderr
+    assert list(temp.iterdir()) == []
+    assert sorted(p.name for p in work.iterdir()) == ["wait.april"]

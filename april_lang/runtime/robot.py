@@ -447,6 +447,20 @@ class Robot:
         whole or not at all (outfile.py); the first that could not be written is raised, as an
         OSError, after the others and the shutdown were done."""
         errors: list[OSError] = []
+        try:
+            self.write_outputs(errors)
+        finally:  # whatever failed above: no temporary trace left behind, the backend shut down
+            if self._plot_temp:
+                outfile.discard(self._plot_temp)
+                self._plot_temp = None
+            if self.owns_backend and hasattr(self.backend, "close"):
+                self.owns_backend = False
+                self.backend.close()
+        if errors:
+            raise errors[0]
+
+    def write_outputs(self, errors: list[OSError]) -> None:
+        """The trace, the snapshot, the plot and the replay, each failure appended to errors."""
         if self.trace is not None:
             try:
                 self.trace.close()
@@ -468,14 +482,6 @@ class Robot:
             info = self.run_info()
             make = lambda temp: write_replay(self.trace.path, temp, info)  # noqa: E731
             self.write_output("replay", path, make, errors, ".html")
-        if self._plot_temp:
-            outfile.discard(self._plot_temp)
-            self._plot_temp = None
-        if self.owns_backend and hasattr(self.backend, "close"):
-            self.backend.close()
-            self.owns_backend = False
-        if errors:
-            raise errors[0]
 
     @staticmethod
     def write_output(what: str, path: str, make, errors: list[OSError], suffix: str = ".png") -> None:
@@ -483,6 +489,8 @@ class Robot:
             outfile.write_whole(path, make, suffix=suffix)
         except OSError as e:
             errors.append(OSError(e.errno, f"cannot write the {what} {path}: {e.strerror}"))
+        except Exception as e:  # noqa: BLE001 -- a plot library's failure (a bad MPLBACKEND, ...)
+            errors.append(OSError(0, f"cannot draw the {what} {path}: {type(e).__name__}: {e}"))
 
     def run_info(self) -> RunInfo:
         """What the plot and the replay show beside the trace: the run's settings and the
