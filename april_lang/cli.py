@@ -29,7 +29,7 @@ USAGE = """usage: april run FILE [--trace CSV] [--plot PNG] [--replay HTML] [--s
                           [--period MS] [--seed N] [--max-steps N] [--cell TOML] [--set NAME=VALUE ...]
                           [-I DIR]...
        april check FILE [-I DIR]...     (FILE may be a definition module, Name.def)
-       april disasm FILE [-I DIR]...
+       april disasm FILE [--python] [-I DIR]...
        april repl [--gui] [--period MS] [--seed N] [--max-steps N] [--cell TOML] [-I DIR]...
        april lsp        (the language server, for editors: docs/editors.md)
        april test [PATH ...] [--update] [-j N] [--junit FILE] [-k PATTERN] [--timeout S]
@@ -122,6 +122,12 @@ def make_parser() -> Parser:
         other = command(name)
         other.add_argument("file", help="the program or module")
         add_include_option(other)
+        if name == "disasm":
+            other.add_argument(
+                "--python",
+                action="store_true",
+                help="show the Python function the VM makes of each procedure",
+            )
     repl = command("repl")
     add_cell_options(repl)
     add_include_option(repl)
@@ -424,7 +430,7 @@ def cmd_check(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
 
 
 def cmd_disasm(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
-    from april_lang.debug import disassemble_program
+    from april_lang.debug import disassemble_program, translate_program
     from april_lang.driver import compile_source
 
     source = read_source(args.file)
@@ -432,7 +438,7 @@ def cmd_disasm(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         prog = compile_source(source, args.file, includes=args.includes)
     except CompileErrors as e:
         return report_compile_errors(args.file, source, e, err)
-    out.write(disassemble_program(prog))
+    out.write(translate_program(prog) if args.python else disassemble_program(prog))
     return EXIT_OK
 
 

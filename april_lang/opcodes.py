@@ -1,5 +1,10 @@
 """The instruction set of the APRIL virtual machine: a stack machine in the style of clox.
 
+The bytecode is the contract between the compiler and the VM. The VM does not interpret it
+instruction by instruction: it translates each code object once into a Python function
+(april_lang/vm/, a template compiler), resolving the operand stack at translation time;
+`april disasm` lists the bytecode and `april disasm --python` the translation.
+
 An instruction is (opcode, a, b): a and b are small integers (slot numbers, constant
 indices, jump targets, counts) or a kind letter; unused operands are 0. The table
 below says what each opcode takes and does; ``debug.py`` prints code with it.

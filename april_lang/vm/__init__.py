@@ -1,0 +1,322 @@
+"""The virtual machine: loads a chunk.Program and runs it.
+
+Execution strategy: a template compiler, not a switch interpreter. When a program is loaded, the
+bytecode of each Code object is translated once into the source of one Python function
+(vm/translator.py), which is compiled with exec; calling the program's body runs it. The
+translation simulates the operand stack at translation time, so stack operations become Python
+expressions over host locals; the runtime checks of the bytecode (index, range, overflow, NIL,
+division) stay in the generated code as explicit tests (vm/checks.py). ``april disasm --python``
+prints what each procedure becomes.
+
+Every line of generated code remembers the bytecode instruction it comes from, and so its APRIL
+source position: when anything fails, the Python traceback (one host frame per APRIL call) gives
+the faulting position and the chain of APRIL calls, at no cost while the program runs.
+
+Frames: parameters and locals are host locals (``v3``) unless a nested procedure or a VAR argument
+needs them (``addressed``): those live in the frame array ``L``, whose slot 0 is the static link
+(the frame array of the enclosing procedure), so up-level access is ``S[0][4]``. Globals are the
+list ``G``. A scalar VAR parameter is two host values, a container and an index (``c2[x2]``);
+arrays and records are Python lists, passed by reference and copied where Modula-2 copies them.
+
+The rooms: support.py (what generated code calls), emitter.py (generated lines and the symbolic
+stack), translator.py (blocks and control flow), expressions.py, checks.py, statements.py,
+calls.py (what each instruction becomes); this file loads the translations and runs them.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+import threading
+from collections.abc import Callable
+from dataclasses import dataclass
+from types import TracebackType
+from typing import Any
+
+from april_lang.ast import Pos
+from april_lang.chunk import Program
+from april_lang.errors import EXIT_RUNTIME, AprilRuntimeError, CallSite, Halt
+from april_lang.stdlib.native import NativeContext
+from april_lang.vm import support
+from april_lang.vm.support import VMFault, deep_copy
+from april_lang.vm.translator import Translator
+
+MAX_DEPTH = 10000  # APRIL calls deeper than this end in a runtime error
+
+
+HEAP_LIMIT_BYTES = 1 << 30
+HEAP_CHECK_CELLS = 1 << 20
+_heap = {"since_check": 0}
+
+
+def resident_bytes() -> int:
+    """The process's resident memory now (Linux /proc; elsewhere 0: no cap)."""
+    try:
+        with open("/proc/self/statm") as f:
+            return int(f.read().split()[1]) * os.sysconf("SC_PAGE_SIZE")
+    except (OSError, ValueError, IndexError):
+        return 0
+
+
+def f_heap(n: int) -> None:
+    _heap["since_check"] += n
+    if _heap["since_check"] < HEAP_CHECK_CELLS:
+        return
+    _heap["since_check"] = 0
+    if resident_bytes() > HEAP_LIMIT_BYTES:
+        raise VMFault(f"out of memory: NEW would take the program past {HEAP_LIMIT_BYTES >> 20} MiB")
+
+
+# The names generated code may call: the helpers of support.py and the heap cap.
+HELPERS: dict[str, Any] = {
+    name: getattr(support, name)
+    for name in dir(support)
+    if name.startswith("f_")
+    or name
+    in (
+        "m2_div",
+        "m2_mod",
+        "trunc",
+        "set_range",
+        "deep_copy",
+        "str_list",
+        "str_copy",
+        "to_str",
+        "case_range",
+        "Ref",
+        "CharRef",
+        "StrRef",
+        "ListRef",
+    )
+}
+HELPERS["f_heap"] = f_heap
+
+
+@dataclass
+class LoadedCode:
+    name: str
+    positions: list[Pos | None]  # by generated line number - 1
+    file: str | None = None  # an imported module's file (None: the program's)
+    source: str = ""
+    is_body: bool = False
+
+
+_loaded: dict[str, LoadedCode] = {}
+
+
+def guard_native(nat: Any) -> Callable[..., Any]:
+    """A native procedure that first refuses an argument with no value: a variable of a library
+    type (FRAME, FORCE, ENDCOND, ...) used before anything was assigned to it holds None."""
+    impl = nat.impl
+
+    def call(ctx: NativeContext, *args: Any) -> Any:
+        for i, arg in enumerate(args):
+            if arg is None:
+                from april_lang.runtime.errors import RuntimeFault
+
+                raise RuntimeFault(
+                    f"argument {i + 1} of {nat.name} has no value: a variable used before it was assigned"
+                )
+        return impl(ctx, *args)
+
+    return call
+
+
+class Machine:
+    """A loaded program: its translated procedures, its globals and its native context."""
+
+    def __init__(self, prog: Program, ctx: NativeContext):
+        self.prog = prog
+        self.ctx = ctx
+        self.globals: list[Any] = []
+        self.namespace: dict[str, Any] = dict(HELPERS)
+        self.namespace.update(K=prog.constants, ctx=ctx, GLOBALS=self.globals)
+        self.sources: dict[int, str] = {}
+        self.sync()
+
+    def sync(self) -> None:
+        """Take in what the program gained since the last call (the REPL compiles piece by piece)."""
+        prog = self.prog
+        for i, nat in enumerate(prog.natives):
+            self.namespace[f"N{i}"] = guard_native(nat)
+        for i, (_, _, getter) in enumerate(prog.native_vars):
+            self.namespace[f"NV{i}"] = getter
+        first = len(self.globals)
+        if prog.nglobals > first:
+            self.globals.extend([None] * (prog.nglobals - first))
+            self.init_globals(first)
+        for i in range(len(prog.codes)):
+            if i not in self.sources:
+                self.load(i)
+
+    def init_globals(self, first: int = 0) -> None:
+        for slot, (kind, v) in self.prog.global_inits.items():
+            if slot < first:
+                continue
+            if kind == "agg":
+                shape, zero = self.prog.constants[v]
+                self.globals[slot] = deep_copy(shape, zero) if shape else zero
+            else:
+                self.globals[slot] = v
+
+    def load(self, index: int) -> None:
+        code = self.prog.codes[index]
+        filename = f"<april {self.prog.filename}:{code.name}#{index}:{id(self)}>"
+        tr = Translator(self.prog, index, filename)
+        source = tr.translate()
+        self.sources[index] = source
+        _loaded[filename] = LoadedCode(
+            code.name, tr.positions, code.file, self.prog.source_of(code), code.is_body and index > 0
+        )
+        exec(compile(source, filename, "exec"), self.namespace)
+
+    def entry(self) -> Callable[[], None]:
+        return self.namespace["P0"]
+
+    def run(self, tick: Callable[[], None] | None = None) -> None:
+        """Run the module body; a runtime error raises AprilRuntimeError (HALT just ends the run).
+        tick is called about every 0.1 s from the waiting thread while the program runs."""
+        run_guarded(self.entry(), self.prog.name, tick=tick)
+
+
+def call_chain(tb: TracebackType | None, body_name: str) -> list[tuple[LoadedCode, Pos]]:
+    """The APRIL frames of a traceback, innermost first: (the code, the position in it)."""
+    chain: list[tuple[LoadedCode, Pos]] = []
+    while tb is not None:
+        fname = tb.tb_frame.f_code.co_filename
+        info = _loaded.get(fname)
+        if info is not None:
+            line = tb.tb_lineno - 1
+            pos = info.positions[line] if 0 <= line < len(info.positions) else None
+            chain.append((info, pos or Pos(0, 0)))
+        tb = tb.tb_next
+    chain.reverse()
+    return chain
+
+
+def runtime_error(exc: BaseException, message: str, status: int, body_name: str) -> AprilRuntimeError:
+    chain = call_chain(exc.__traceback__, body_name)
+    pos = chain[0][1] if chain else Pos(0, 0)
+    sites = [
+        CallSite(
+            f"{info.name} (module body)" if i == len(chain) - 1 or info.is_body else info.name, p, info.file
+        )
+        for i, (info, p) in enumerate(chain)
+    ]
+    if len(sites) > 12:
+        omitted = len(sites) - 10
+        sites = sites[:8] + [CallSite(f"... {omitted} more calls ...", sites[8].pos)] + sites[-2:]
+    error = AprilRuntimeError(pos, message, sites, status)
+    if chain and chain[0][0].file is not None:
+        error.file, error.source = chain[0][0].file, chain[0][0].source
+    return error
+
+
+def run_guarded(
+    fn: Callable[[], Any], body_name: str, max_depth: int = MAX_DEPTH, tick: Callable[[], None] | None = None
+) -> Any:
+    """Call fn with the recursion limit set for APRIL and every failure turned into AprilRuntimeError.
+
+    Runs in a thread with a large stack, so that the host's C stack holds MAX_DEPTH APRIL frames."""
+    result: list[Any] = [None]
+    error: list[BaseException | None] = [None]
+
+    def target() -> None:
+        old = sys.getrecursionlimit()
+        depth = _depth()
+        sys.setrecursionlimit(depth + max_depth + 40)
+        try:
+            result[0] = fn()
+        except Halt:
+            pass
+        except VMFault as e:
+            error[0] = runtime_error(e, e.message, e.exit_status, body_name)
+        except RecursionError as e:
+            error[0] = runtime_error(
+                e, f"recursion too deep (more than {max_depth} nested calls)", EXIT_RUNTIME, body_name
+            )
+        except BaseException as e:  # noqa: BLE001 -- sorted out below
+            error[0] = classify(e, body_name)
+        finally:
+            sys.setrecursionlimit(old)
+            done.set()
+
+    done = threading.Event()
+    old_size = threading.stack_size()
+    try:
+        threading.stack_size(512 * 1024 * 1024)
+    except (ValueError, RuntimeError):
+        pass
+    th = threading.Thread(target=target, name="april-vm", daemon=True)
+    try:
+        th.start()
+    finally:
+        threading.stack_size(old_size)
+    # Wait on an Event, not on join(): a join interrupted by Ctrl-C can report a running thread
+    # as finished (CPython 3.11).
+    while not done.is_set():
+        try:
+            if not done.wait(0.1) and tick is not None:
+                tick()  # e.g. show the program's output while it runs on
+        except KeyboardInterrupt as e:
+            # Ctrl-C reaches the main thread: raise it inside the program's thread, where it
+            # unwinds the APRIL calls (and any motion) and becomes an "interrupted" runtime error.
+            # (SIGTERM and SIGHUP arrive the same way, as a Terminated: cli.py.)
+            interrupt(th, type(e))
+    if error[0] is not None:
+        raise error[0]
+    return result[0]
+
+
+class Terminated(KeyboardInterrupt):
+    """A signal that ends a run as Ctrl-C does (SIGTERM, SIGHUP): the arm is stopped, the trace
+    finished, and the run ends with a runtime error that says which signal it was."""
+
+    message = "terminated"
+
+
+def terminated_by(signal_name: str) -> type[Terminated]:
+    return type("Terminated", (Terminated,), {"message": f"terminated by {signal_name}"})
+
+
+def interrupt(th: threading.Thread, kind: type[BaseException] = KeyboardInterrupt) -> None:
+    import ctypes
+
+    if th.ident is not None:
+        ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(th.ident), ctypes.py_object(kind))
+
+
+class InternalError(Exception):
+    """A bug of the implementation surfaced while running a program."""
+
+    def __init__(self, message: str, error: AprilRuntimeError):
+        super().__init__(message)
+        self.error = error
+
+
+def classify(e: BaseException, body_name: str) -> BaseException:
+    from april_lang.runtime.errors import RuntimeFault
+
+    if isinstance(e, AprilRuntimeError):
+        return e
+    if isinstance(e, RuntimeFault):
+        return runtime_error(e, e.message, getattr(e, "exit_status", EXIT_RUNTIME), body_name)
+    if isinstance(e, KeyboardInterrupt):
+        return runtime_error(e, getattr(e, "message", "interrupted"), EXIT_RUNTIME, body_name)
+    if isinstance(e, ZeroDivisionError):
+        return runtime_error(e, "division by zero", EXIT_RUNTIME, body_name)
+    if isinstance(e, OverflowError):
+        return runtime_error(e, "REAL overflow", EXIT_RUNTIME, body_name)
+    if isinstance(e, MemoryError):
+        return runtime_error(e, "out of memory", EXIT_RUNTIME, body_name)
+    err = runtime_error(e, f"internal error: {type(e).__name__}: {e}", EXIT_RUNTIME, body_name)
+    return InternalError(str(e), err)
+
+
+def _depth() -> int:
+    f = sys._getframe()
+    n = 0
+    while f is not None:
+        n += 1
+        f = f.f_back
+    return n

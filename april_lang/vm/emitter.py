@@ -1,0 +1,113 @@
+"""The translator's working state: the generated lines with the APRIL position of each, and the
+operand stack simulated at translation time.
+
+Each entry of the symbolic stack is a Python expression (``v3``, ``G[2]``, ``(t4 + 1)``); a load
+pushes an expression and an operator combines the expressions it pops, so that a statement becomes
+one line of host code. Expressions that a store could change are evaluated into temporaries
+(``flush``) before the store; at the end of a basic block the stack is spilled into ``s0``, ``s1``,
+... where the next block expects it.
+"""
+
+from __future__ import annotations
+
+import math
+
+from april_lang.ast import Pos
+from april_lang.chunk import Code, Program
+from april_lang.vm.support import is_flat
+
+
+def is_atom(e: str) -> bool:
+    """Entries of the symbolic stack that no store can change: temporaries and literals."""
+    if e[0] == "t" and e[1:].isdigit():
+        return True
+    if e[0] == "s" and e[1:].isdigit():
+        return True
+    if e in ("None", "True", "False", "L", "G", "S"):
+        return True
+    try:
+        float(e)
+        return True
+    except ValueError:
+        return e.startswith("K[") and e.endswith("]") and e[2:-1].isdigit()
+
+
+class Emitter:
+    """Lines of one generated function, and the symbolic operand stack."""
+
+    def __init__(self, prog: Program, index: int, filename: str):
+        self.prog = prog
+        self.index = index
+        self.code: Code = prog.codes[index]
+        self.filename = filename
+        self.lines: list[str] = []
+        self.positions: list[Pos | None] = []  # per generated line (0-based)
+        self.stack: list[str] = []
+        self.ntemps = 0
+        self.indent = 1
+        self.pos: Pos = self.code.end_pos
+        self.uses_g = False
+
+    def line(self, text: str) -> None:
+        self.lines.append("    " * self.indent + text)
+        self.positions.append(self.pos)
+
+    def temp(self, expr: str) -> str:
+        self.ntemps += 1
+        name = f"t{self.ntemps}"
+        self.line(f"{name} = {expr}")
+        return name
+
+    def push(self, e: str) -> None:
+        if len(e) > 240:
+            e = self.temp(e)  # keep generated expressions well inside the host parser's nesting limit
+        self.stack.append(e)
+
+    def pop(self) -> str:
+        return self.stack.pop()
+
+    def pop_atom(self) -> str:
+        e = self.stack.pop()
+        return e if is_atom(e) else self.temp(e)
+
+    def flush(self) -> None:
+        """Evaluate pending loads now, before a statement that may store."""
+        for i, e in enumerate(self.stack):
+            if not is_atom(e):
+                self.stack[i] = self.temp(e)
+
+    def spill(self) -> None:
+        """At a block's end: the stack goes into s0, s1, ... where the next block expects it."""
+        for i, e in enumerate(self.stack):
+            if e != f"s{i}":
+                self.line(f"s{i} = {e}")
+        self.stack = [f"s{i}" for i in range(len(self.stack))]
+
+    def const(self, k: int) -> str:
+        v = self.prog.constants[k]
+        if v is None or isinstance(v, bool):
+            return repr(v)
+        if isinstance(v, int):
+            return repr(v) if v >= 0 else f"({v})"
+        if isinstance(v, float) and math.isfinite(v):
+            return repr(v) if v >= 0 else f"({v!r})"
+        return f"K[{k}]"
+
+    def local(self, slot: int) -> str:
+        if slot in self.code.addressed or self.code.level == 0:
+            return f"L[{slot + 1}]" if self.code.level else f"G[{slot}]"
+        return f"v{slot}"
+
+    def frame(self, depth: int) -> str:
+        return "S" + "[0]" * (depth - 1)
+
+    def glob(self, slot: int) -> str:
+        self.uses_g = True
+        return f"G[{slot}]"
+
+    def fresh(self, k: int) -> str:
+        shape, _ = self.prog.constants[k]
+        return f"K[{k}][1][:]" if is_flat(shape) else f"deep_copy(K[{k}][0], K[{k}][1])"
+
+    def fname(self, index: int) -> str:
+        return f"P{index}"

@@ -1,0 +1,193 @@
+"""What generated code calls at run time: the failing checks (``f_*``: they raise the runtime error
+of docs/contract.md), Modula-2's DIV and MOD, TRUNC, sets, copies of arrays and records, strings, and
+the references a native procedure receives for a VAR argument.
+
+The fast paths of the checks are inline in the generated code (``if not lo <= i <= hi: f_index(...)``);
+these functions run only once a check has failed, or for operations that are rare.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from april_lang.errors import EXIT_RUNTIME, Halt
+
+INT_MIN, INT_MAX, CARD_MAX = -(2**31), 2**31 - 1, 2**32 - 1
+
+RANGES = {"I": (INT_MIN, INT_MAX), "C": (0, CARD_MAX), "Z": (INT_MIN, CARD_MAX)}
+
+KIND_NAMES = {"I": "INTEGER", "C": "CARDINAL", "Z": "whole number"}
+
+
+class VMFault(Exception):
+    """A runtime check of generated code failed; the position comes from the traceback."""
+
+    def __init__(self, message: str, exit_status: int = EXIT_RUNTIME):
+        super().__init__(message)
+        self.message = message
+        self.exit_status = exit_status
+
+
+def f_overflow(kind: str, value: int) -> None:
+    raise VMFault(f"{KIND_NAMES[kind]} overflow (result {value})")
+
+
+def f_index(i: int, lo: int, hi: int) -> None:
+    raise VMFault(f"array index {i} is out of range [{lo}..{hi}]")
+
+
+def f_range(v: Any, lo: int, hi: int) -> None:
+    raise VMFault(f"value {v} is out of range [{lo}..{hi}]")
+
+
+def f_nil() -> None:
+    raise VMFault("NIL pointer dereference")
+
+
+def f_divzero() -> None:
+    raise VMFault("division by zero")
+
+
+def f_case(v: Any) -> None:
+    raise VMFault(f"no CASE label matches the value {v} and there is no ELSE")
+
+
+def f_noreturn() -> None:
+    raise VMFault("function ended without RETURN")
+
+
+def f_halt() -> None:
+    raise Halt()
+
+
+def m2_div(a: int, b: int) -> int:
+    return (a - a % abs(b)) // b
+
+
+def m2_mod(a: int, b: int) -> int:
+    return a % abs(b)
+
+
+def trunc(x: float) -> int:
+    if not math.isfinite(x) or not INT_MIN <= x < CARD_MAX + 1:
+        raise VMFault(f"TRUNC({x}) is out of the range of whole numbers")
+    return int(x)
+
+
+def set_range(s: int, a: int, b: int, lo: int, hi: int) -> int:
+    for v in (a, b):
+        if not lo <= v <= hi:
+            raise VMFault(f"set element {v} is out of range [{lo}..{hi}]")
+    if a > b:
+        return s
+    return s | (((1 << (b - a + 1)) - 1) << (a - lo))
+
+
+def deep_copy(shape: Any, v: list) -> list:
+    """A copy of an array or record value; shape says which elements are themselves lists."""
+    kind, inner = shape
+    if kind == "A":
+        if inner is None:
+            return v[:]
+        return [deep_copy(inner, e) for e in v]
+    return [e if s is None else deep_copy(s, e) for s, e in zip(inner, v, strict=False)]
+
+
+def cells(shape: Any, v: Any) -> int:
+    """How many elements a NEW of this shape makes (nested arrays and records counted whole)."""
+    if shape is None or not isinstance(v, list):
+        return 1
+    kind, inner = shape
+    if kind == "A":
+        return len(v) if inner is None or not v else len(v) * cells(inner, v[0])
+    return sum(cells(s, e) for s, e in zip(inner, v, strict=False))
+
+
+def is_flat(shape: Any) -> bool:
+    kind, inner = shape
+    return inner is None if kind == "A" else all(s is None for s in inner)
+
+
+def str_list(s: str) -> list[int]:
+    """A string constant as an ARRAY OF CHAR argument: gm2 adds a 0C unless it has one character."""
+    if len(s) == 1:
+        return [ord(s)]
+    return [ord(c) for c in s] + [0]
+
+
+def str_copy(dst: list, s: str) -> None:
+    n = len(dst)
+    codes = [ord(c) for c in s[:n]]
+    dst[:] = codes + [0] * (n - len(codes))
+
+
+def to_str(a: list) -> str:
+    """An ARRAY OF CHAR as a native procedure sees it: the characters up to the first 0C."""
+    try:
+        n = a.index(0)
+    except ValueError:
+        n = len(a)
+    return "".join(map(chr, a[:n]))
+
+
+def case_range(ranges: tuple, v: int, default: int) -> int:
+    for lo, hi, target in ranges:
+        if lo <= v <= hi:
+            return target
+    return default
+
+
+class Ref:
+    """A scalar VAR argument of a native procedure."""
+
+    __slots__ = ("c", "i")
+
+    def __init__(self, c: list, i: int):
+        self.c, self.i = c, i
+
+    def get(self) -> Any:
+        return self.c[self.i]
+
+    def set(self, value: Any) -> None:
+        self.c[self.i] = value
+
+
+class CharRef(Ref):
+    """A VAR CHAR argument: natives see str, the VM keeps character codes."""
+
+    def get(self) -> Any:
+        return chr(self.c[self.i])
+
+    def set(self, value: Any) -> None:
+        self.c[self.i] = ord(value) if value else 0
+
+
+class StrRef:
+    """A VAR ARRAY OF CHAR argument: get() the string up to 0C, set() stores with 0C padding."""
+
+    __slots__ = ("a",)
+
+    def __init__(self, a: list):
+        self.a = a
+
+    def get(self) -> str:
+        return to_str(self.a)
+
+    def set(self, value: str) -> None:
+        str_copy(self.a, value)
+
+
+class ListRef:
+    """A VAR array or record argument of a native procedure: the list, changed in place."""
+
+    __slots__ = ("a",)
+
+    def __init__(self, a: list):
+        self.a = a
+
+    def get(self) -> list:
+        return self.a
+
+    def set(self, value: list) -> None:
+        self.a[:] = value
