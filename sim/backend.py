@@ -140,6 +140,11 @@ class RobotBackend(Protocol):
         and servo in series with a rigid surface (optional: a runtime assumes 2e5). The force
         loop's gains are safe for it before the first touch tells the real stiffness."""
 
+    def effective_mass(self, q: np.ndarray, direction: np.ndarray) -> float:
+        """kg: the arm's inertia felt at the tool tip along a world direction at joints q (rad),
+        the wrist free to turn (optional: without it position motions do not slow down before
+        a contact, approach.py). What an impact at the tip has to stop."""
+
     def servo_gain(self) -> float:
         """The fraction of a joint's position error its servo removes per tick, with the
         set-point's velocity fed forward in full (optional: a runtime assumes 0.2); with the

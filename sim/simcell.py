@@ -384,6 +384,21 @@ class SimCell:
     def max_contact_stiffness(self) -> float:
         return 1.0 / ROBOT_COMPLIANCE
 
+    def effective_mass(self, q: np.ndarray, direction: np.ndarray) -> float:
+        """kg: the arm's inertia felt at the tool tip along a world direction, at joints q (rad),
+        the wrist free to turn: 1 / (u·(J M⁻¹ Jᵀ)·u) over the tip's linear Jacobian J and the
+        joint-space mass matrix M of the arm's URDF (the optional RobotBackend.effective_mass)."""
+        qs = [float(v) for v in q]
+        zeros = [0.0] * len(qs)
+        mass = np.array(pb.calculateMassMatrix(self.arm, qs, physicsClientId=self.client))
+        tip = self._tool.tip[:3, 3] - np.array([0.0, 0.0, _TOOL_Z])  # in the tool link's frame
+        linear, _ = pb.calculateJacobian(
+            self.arm, self.tool_link, tip.tolist(), qs, zeros, zeros, physicsClientId=self.client
+        )
+        j = np.array(linear)
+        u = np.asarray(direction, dtype=float) / max(float(np.linalg.norm(direction)), 1e-12)
+        return 1.0 / float(u @ j @ np.linalg.solve(mass, j.T) @ u)
+
     def servo_gain(self) -> float:
         return SERVO_KP
 

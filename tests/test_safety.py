@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from april_lang import cli
-from april_lang.runtime import frames, kinematics
+from april_lang.runtime import approach, frames, kinematics, motions
 from april_lang.runtime.errors import RuntimeFault, SafetyStop
 from april_lang.runtime.robot import RATED, Robot
 from april_lang.runtime.values import UND, Force, Reached, Sensor, Status
@@ -83,25 +83,14 @@ def assert_within_rating(loads: list[np.ndarray], period_ticks: int) -> None:
 START_Y = {"contour": 10.0, "plate": 40.0}  # on the contour's flat start; on the plate, off the hole
 
 
-# At the paper's 28 ms period over the speed range; at 1 ms, where one period's growth is least,
-# the rigid (steel) contact defeats the bound at 500 mm/s: the arm's own momentum carries the
-# tool in after the stop (true fz to 3.5x the rating), whatever the controller commands. Kept as
-# a strict xfail: the open problem, seen (docs/safety.md).
-# A joint Move runs at half the joint speed limits whatever Speed says: at 1 ms the same.
-RIGID_AT_SPEED = pytest.mark.xfail(
-    strict=True,
-    reason="fast into rigid steel at 1 ms: the arm's momentum overloads the sensor after the stop",
-)
-
-
+# At the paper's 28 ms period and at 1 ms, where one period's growth is least: there a rigid
+# (steel) contact met at 500 mm/s would load the sensor to 3.5x its rating before any stop
+# could act (the arm's momentum on the contact's spring); the motion arrives at the impact speed
+# instead (april_lang/runtime/approach.py), and the bound holds.
 @pytest.mark.parametrize("speed, period_ms", [(10.0, 28), (100.0, 28), (500.0, 28), (100.0, 1), (500.0, 1)])
 @pytest.mark.parametrize("target", ["contour", "plate"])
 @pytest.mark.parametrize("motion", ["MoveS", "Move", "CompMove"])
-def test_the_true_load_stays_within_the_rating_into_a_surface(
-    request, cell, motion, target, speed, period_ms
-):
-    if period_ms == 1 and (speed >= 500.0 or motion == "Move"):
-        request.node.add_marker(RIGID_AT_SPEED)
+def test_the_true_load_stays_within_the_rating_into_a_surface(cell, motion, target, speed, period_ms):
     robot, rec = fresh(cell, period_ms)
     y = START_Y[target]
     robot.move(above(robot, target, y, 30.0))
@@ -123,6 +112,68 @@ def test_the_true_load_stays_within_the_rating_into_a_surface(
     assert np.all(np.abs(robot.read_force().array()) < 0.5 * RATED + 1.0)
     # and a motion away is allowed out
     assert robot.depart(20.0) == Status.Ok
+
+
+class TipRecorder(LoadRecorder):
+    """The true load, the tool tip's position (world, m) and whether the tool touches anything,
+    after every servo tick."""
+
+    def __init__(self, cell):
+        super().__init__(cell)
+        self.tips: list[np.ndarray] = []
+        self.touching: list[bool] = []
+
+    def step(self, dt: float) -> None:
+        tip = np.asarray(self.cell.equipped().tip)
+        for _ in range(max(int(round(dt / self.cell.tick)), 0)):
+            self.cell.step(self.cell.tick)
+            self.loads.append(self.cell.true_wrench())
+            self.tips.append((self.cell.flange_pose() @ tip)[:3, 3])
+            self.touching.append(self.cell.contact() is not None)
+
+
+def test_a_fast_motion_into_a_solid_meets_it_at_the_impact_speed(cell):
+    """MoveS at 500 mm/s from 30 mm above to 30 mm into the contour: the tip's speed at the first
+    touch is the impact speed worked from the cell's own figures (contact stiffness, the arm's
+    inertia along the approach), and the motion braked to it from a higher speed."""
+    robot, _ = fresh(cell, 1)
+    robot.move(above(robot, "contour", 10.0, 30.0))
+    rec = TipRecorder(cell)
+    robot.backend = rec
+    robot.tolerate(True)
+    robot.speed(500.0)
+    assert robot.moves(above(robot, "contour", 10.0, -30.0)) == Status.OverForce
+    touch = rec.touching.index(True)
+    speeds = np.linalg.norm(np.diff(np.array(rec.tips), axis=0), axis=1) / cell.tick
+    mass = cell.effective_mass(cell.joint_positions(), np.array([0.0, 0.0, -1.0]))
+    v_impact = approach.impact_speed(cell.max_contact_stiffness(), mass, RATED[2])
+    assert 0.02 < v_impact < 0.1  # m/s: a figure of the cell, not of the test
+    assert speeds[touch - 5 : touch].max() < 1.15 * v_impact
+    assert speeds[:touch].max() > 4.0 * v_impact  # it ran faster before braking to it
+
+
+def test_a_motion_that_stays_clear_is_not_slowed(cell):
+    """A motion 40 mm over the table and clear of every solid: no cap, its profile as planned."""
+    robot, _ = fresh(cell)
+    robot.move(above(robot, "plate", 40.0, 60.0))
+    robot.speed(500.0)
+    plan = motions.plan_line(robot, above(robot, "plate", -40.0, 60.0))
+    assert plan is not None
+    assert robot.approach.plan(plan.q_at, plan.profile.top_rate()) is None
+
+
+def test_the_cap_brakes_at_the_stated_deceleration():
+    """speed_cap on a straight path that enters a solid 50 mm along: v_impact from the entry on,
+    and before it the braking curve v² = v_impact² + 2·a·(distance to the entry)."""
+    tips = np.column_stack([np.zeros(101), np.zeros(101), np.linspace(0.1, 0.0, 101)])  # 1 mm steps down
+    distance = tips[:, 2] - 0.05  # the solid's top at z = 50 mm
+    cap = approach.speed_cap(tips, distance, 0.04)
+    entry = int(np.argmax(distance < approach.CLEARANCE))
+    assert np.allclose(cap.cap[entry:], 0.04)
+    before = np.sqrt(0.04**2 + 2.0 * approach.APPROACH_DECEL * (entry - np.arange(entry)) * 1e-3)
+    assert np.allclose(cap.cap[:entry], before)
+    leaving = approach.speed_cap(tips[::-1], distance[::-1], 0.04)  # the same path, leaving
+    assert np.all(np.isinf(leaving.cap))
 
 
 def test_the_rating_is_checked_in_the_sensor_frame(cell):

@@ -18,6 +18,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from april_lang.runtime import damping, frames, stability
+from april_lang.runtime.approach import LineCap
 from april_lang.runtime.force_loop import ForceLoop
 from april_lang.runtime.values import (
     NO_ECHO,
@@ -194,6 +195,7 @@ class CompMove:
         read_force, joints, flange_pose = backend.read_force, backend.joint_positions, backend.flange_pose
         ir = us = None
         interrupt = robot.interrupt
+        line_cap, tip = self.approach_cap()
         while True:
             if interrupt.is_set() or robot.max_steps is not None:  # the checks' cheap test first
                 robot.period_checks("CompMove")
@@ -217,6 +219,10 @@ class CompMove:
             if safety is not None:
                 return robot.safety_stop(*safety)
             nominal = damping.nominal_velocity(error, self.free, robot.speed_mm_s)
+            if line_cap is not None:  # running into a solid: at the speed it may be met at
+                speed = (nominal[0] ** 2 + nominal[1] ** 2 + nominal[2] ** 2) ** 0.5 * frames.MM
+                slower = line_cap.limit((flange_m @ tip)[:3], speed)
+                nominal = nominal if slower == 1.0 else [v * slower for v in nominal]
             if self.force is not None:
                 nominal = self.force.pace(nominal)
                 seen = self.force.watch(out[12:18], broke)
@@ -239,6 +245,16 @@ class CompMove:
                 self.ramp_twist(goal)
                 backend.step(tick)
             self.elapsed += period
+
+    def approach_cap(self) -> tuple[LineCap | None, np.ndarray]:
+        """The cap on the nominal velocity of a motion whose tip runs into a solid of the cell
+        (approach.py), and the tip in the flange (homogeneous, m)."""
+        robot, backend = self.robot, self.robot.backend
+        tip = np.asarray(backend.equipped().tip)
+        start = (backend.flange_pose() @ tip)[:3, 3]
+        goal = (frames.to_si(self.target @ frames.inverse(self.ref)) @ tip)[:3, 3]
+        cap = robot.approach.plan_line(start, goal, backend.joint_positions(), robot.speed_mm_s * frames.MM)
+        return cap, tip[:, 3]
 
     def period_matrix(self) -> np.ndarray:
         """The period's linear part as one 18×16 matrix, for the inputs (raw reading, z, a_f,

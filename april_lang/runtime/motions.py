@@ -52,6 +52,10 @@ class Trapezoid:
         ta = math.sqrt(length / amax)
         return Trapezoid(2.0 * ta, ta)
 
+    def top_rate(self) -> float:
+        """The profile's top ds/dt (1/s)."""
+        return 0.0 if self.duration <= 0.0 else 1.0 / (self.duration - self.accel_time)
+
     def at(self, t: float) -> tuple[float, float]:
         """(s, ds/dt) at time t."""
         total, ta = self.duration, self.accel_time
@@ -131,17 +135,24 @@ def _stream(robot: Robot, name: str, profile: Trapezoid, q_of_s, qd_of_s, q_goal
     """Stream the profile (set-points interpolated at every servo tick), then settle."""
     period = robot.period_s
     t = 0.0
+    # None unless the tool runs into a solid faster than it may (approach.py)
+    cap = robot.approach.plan(q_of_s, profile.top_rate())
+    clock = 1.0  # the motion's clock against the real one: below 1 while the cap slows it
 
     def command_at(time: float) -> None:
         s, ds = profile.at(min(time, profile.duration))
-        robot.command_joints(q_of_s(s), qd_of_s(s, ds))
+        robot.command_joints(q_of_s(s), qd_of_s(s, ds * clock))
+
+    def command_slowed(time: float) -> None:
+        command_at(t + (time - t) * clock)
 
     while t < profile.duration:
         sample = robot.begin_period(name)
         if sample.stop is not None:
             return sample.stop
-        robot.end_period_interpolated(command_at, t)
-        t += period
+        clock = 1.0 if cap is None else cap.clock(*profile.at(t))
+        robot.end_period_interpolated(command_at if clock == 1.0 else command_slowed, t)
+        t += period * clock
     robot.command_joints(q_goal, np.zeros(6))
     waited = 0.0
     while waited < SETTLE_MAX:

@@ -31,6 +31,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from april_lang.runtime import compmove, frames, kinematics, motions, outfile
+from april_lang.runtime.approach import ApproachPlanner
 from april_lang.runtime.errors import RuntimeFault, SafetyStop
 from april_lang.runtime.force_loop import ForceLoop
 from april_lang.runtime.trace import RunInfo, Trace, controlled_components
@@ -179,6 +180,8 @@ class Robot:
         bound = getattr(backend, "max_contact_stiffness", None)
         self.max_contact_stiffness = float(bound()) / 1000.0 if callable(bound) else DEFAULT_STIFFNESS_BOUND
         self.contact_stiffness: float | None = None
+        # position motions that run into a solid of the cell arrive at a speed the sensor survives
+        self.approach = ApproachPlanner(backend, self.max_contact_stiffness * 1000.0, float(RATED[:3].min()))
         self.stop_note: Callable[[], str] | None = None  # set by a running CompMove (safety_stop)
         # where warnings go (the driver points it at standard error, with the program's file)
         self.warning_sink = lambda message: sys.stderr.write(f"warning: line {self.source_line}: {message}\n")
