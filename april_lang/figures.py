@@ -29,11 +29,10 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from april_lang.runtime.force_loop import CONTACT_GONE, CONTACT_GONE_MIN, CONTACT_MADE  # the runtime's own
+
 FORCE_AXES = ("fx", "fy", "fz", "mx", "my", "mz")
 IR_AXES = ("d_RF", "d_LF", "d_RC", "d_LC", "d_RE", "d_LE")
-CONTACT_MADE = 0.5  # as april_lang/runtime/compmove.py: made at half the setpoint ...
-CONTACT_GONE = 0.2  # ... lost below a fifth of it
-CONTACT_GONE_MIN = 0.5  # N (N·m)
 
 Value = float | int | str
 
