@@ -2007,7 +2007,3 @@ def type_size(t: T.Type) -> int:
     if isinstance(b, T.Pointer | T.ProcType | T.Opaque):
         return 8
     return 4
-
-
-def check(mod: A.Module, natives: dict[str, NativeModule] | None = None) -> ModuleInfo:
-    return Checker(natives).check_module(mod)

@@ -29,9 +29,9 @@ from typing import Any
 from april_lang import ast as A
 from april_lang import types as T
 from april_lang.checker import Checker, WithField
+from april_lang.comments import blank_comments
 from april_lang.errors import CompileErrors, Diagnostic
 from april_lang.highlight import RESERVED_WORDS
-from april_lang.scanner import blank_comments
 from april_lang.symbols import ConstSym, ModuleSym, ProcSym, Scope, StdProcSym, Symbol, TypeSym, VarSym
 
 # ---------------------------------------------------------------- analysis of one source
@@ -382,7 +382,7 @@ MASK = "\0"
 def code_only(text: str) -> str:
     """The text with every character of a comment, pragma or string (delimiters too, not
     newlines) replaced by MASK, offsets unchanged, so that no word inside one is taken for
-    a name. (The scanner blanks comments to spaces; spaces are swapped out first so that
+    a name. (The comment pre-pass blanks comments to spaces; spaces are swapped out first so that
     its blanks can be told from the text's own.)"""
     cleaned = blank_comments(text.replace(" ", "\x01")).text
     code = "".join(MASK if c == " " else " " if c == "\x01" else c for c in cleaned)

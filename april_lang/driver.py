@@ -226,10 +226,6 @@ def run_source(
     return RunResult(status, out_stream.getvalue(), err.getvalue(), error)
 
 
-def stdout_output() -> Output:
-    return Output(sys.stdout)
-
-
 class ReplSession:
     """An interactive session: each input (imports, declarations, statements) extends one module.
 

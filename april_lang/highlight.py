@@ -2,7 +2,7 @@
 
     pygmentize -l april programs/table1a.april
 
-It follows the scanner (april_lang/scanner.py) and the grammar's terminals
+It follows the comment pre-pass (april_lang/comments.py) and the grammar's terminals
 (april_lang/grammar/modula2.lark): comments ``(* ... *)`` nest, so they get a state
 of their own that counts its depth; gm2 pragmas ``<* ... *>`` are preprocessor
 comments; a string does not span lines; numbers are tried in the grammar's order
@@ -60,7 +60,7 @@ class AprilLexer(RegexLexer):
             (r"<\*", Comment.Preproc, "pragma"),
             (r"'[^'\n]*'", String.Single),
             (r'"[^"\n]*"', String.Double),
-            (r"['\"][^\n]*", String.Single),  # unterminated: the scanner reports it
+            (r"['\"][^\n]*", String.Single),  # unterminated: the comment pre-pass reports it
             (r"(PROCEDURE)(\s+)(" + IDENT + ")", bygroups(Keyword.Declaration, Whitespace, Name.Function)),
             (r"(MODULE)(\s+)(" + IDENT + ")", bygroups(Keyword.Declaration, Whitespace, Name.Namespace)),
             (

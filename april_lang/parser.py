@@ -8,7 +8,7 @@ Each returns the AST (april_lang/ast.py) or raises CompileErrors, whatever the
 input.  (filename is accepted for symmetry with the other passes; diagnostics
 carry positions only, the caller names the file when it prints them.)
 
-Comments are blanked by the scanner pre-pass; one lark LALR(1) parser over
+Comments are blanked by the pre-pass of comments.py; one lark LALR(1) parser over
 grammar/modula2.lark then lexes and parses, and builds the AST while it parses:
 the methods of _Builder are its reduction callbacks, so no parse tree is made.
 The parser is built once per process; lark caches its tables on disk, in a folder of
@@ -35,8 +35,8 @@ from lark import Lark, Token, Transformer, UnexpectedCharacters, UnexpectedInput
 from lark.parsers.lalr_analysis import Shift
 
 from april_lang import ast
+from april_lang.comments import Cleaned, LineIndex, blank_comments
 from april_lang.errors import CompileErrors, Diagnostic
-from april_lang.scanner import Cleaned, LineIndex, blank_comments
 
 Item = ast.Import | ast.Decl | ast.Stmt
 
@@ -103,7 +103,7 @@ def _parse(source: str, start: str) -> Any:
 
 
 def _lexical_then_syntax(cleaned: Cleaned, errors: _SyntaxErrors) -> list[Diagnostic]:
-    """The scanner's errors and the parser's, less what the parser saw after a broken
+    """The pre-pass's errors and the parser's, less what the parser saw after a broken
     comment or string: that is noise (the input ending inside a comment, say)."""
     if not cleaned.errors:
         return errors.diagnostics

@@ -151,7 +151,6 @@ ZZ = Basic("integer constant", "zz")  # untyped integer constants: compatible wi
 RR = Basic("real constant", "rr")
 NILTYPE = Basic("NIL", "nil")
 PROC = ProcType("PROC")
-WORD = Basic("WORD", "word")  # accepted for ADDRESS-free TSIZE/SIZE results only
 LONGINT = Basic("LONGINT", "int")
 
 
@@ -176,14 +175,6 @@ def is_real(t: Type) -> bool:
 def is_ordinal(t: Type) -> bool:
     b = base_of(t)
     return is_integer(b) or b is CHAR or isinstance(b, Enum)
-
-
-def is_char(t: Type) -> bool:
-    return base_of(t) is CHAR or (isinstance(t, StringType) and t.length == 1)
-
-
-def is_set(t: Type) -> bool:
-    return isinstance(t, SetType)
 
 
 def is_aggregate(t: Type) -> bool:

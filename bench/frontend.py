@@ -1,4 +1,4 @@
-"""Front-end benchmark: parse time (scanner pre-pass + lark LALR + error recovery) against input
+"""Front-end benchmark: parse time (comment pre-pass + LALR + error recovery) against input
 size, for valid and pathological inputs, in the same run: the time per megabyte should not grow
 with the size (a linear front end).
 

@@ -177,8 +177,8 @@ def test_a_run_of_illegal_characters_is_one_error_at_its_first():
 
 
 def test_diagnostics_are_capped():
+    from april_lang.comments import MAX_SCAN_ERRORS
     from april_lang.parser import MAX_ERRORS
-    from april_lang.scanner import MAX_SCAN_ERRORS
 
     assert len(diagnostics("'x\n" * 5000)) == MAX_SCAN_ERRORS
     assert len(diagnostics("MODULE A; BEGIN\n" + "x := ;\n" * 5000 + "END A.")) <= MAX_ERRORS + 1

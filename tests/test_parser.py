@@ -5,9 +5,9 @@ from __future__ import annotations
 import pytest
 
 from april_lang import ast
+from april_lang.comments import blank_comments
 from april_lang.errors import CompileErrors
 from april_lang.parser import parse_definition, parse_module, parse_repl
-from april_lang.scanner import blank_comments
 
 
 def program(body: str, decls: str = "") -> ast.Module:

@@ -1,4 +1,4 @@
-"""The pre-pass of the front end: blank out comments and pragmas before lexing.
+"""The comment pre-pass of the front end: blank out comments and pragmas before lexing.
 
 Modula-2 comments nest -- ``(* a (* b *) c *)`` is one comment -- so no regular
 expression (and so no lark terminal) can match them.  This pass replaces every
