@@ -1,8 +1,26 @@
 """The abstract syntax tree of an APRIL (PIM Modula-2) compilation unit.
 
-The parser builds these nodes; the checker resolves names and types and writes
-its findings into the annotation fields (``type``, ``symbol``, ``const_value``),
-which start as None; the compiler reads the annotated tree.
+The parser builds these nodes; the checker resolves names and types and writes its
+findings into the annotation fields, which start as None; the compiler reads the
+annotated tree. The annotation fields are the checker -> compiler contract, all of it:
+
+    TypeExpr.type        the resolved type (types.py)
+    Expr.type            the expression's type; ERROR (checker.py) when it was wrong
+    Expr.const_value     its value when the expression is constant (folded), else None
+    Name.symbol          what the name denotes: a symbols.Symbol, a checker.WithField (a
+    Field.symbol           field of an enclosing WITH's record) or a types.RecordField
+    Binary.operand_type  the type both operands are computed in (after INTEGER/REAL mixing)
+    Call.call_kind       how the call compiles: "std" (a standard procedure, std_name),
+    ProcCall.call_kind     "transfer" (a type transfer T(x)), "proc", "native" (a library
+                           module's procedure) or "value" (a procedure variable)
+    Call.std_name        the standard procedure's name (standard.py), with call_kind "std"
+    With.slot            the hidden variable (symbols.VarSym) holding the record in the body
+    ProcDecl.symbol      the procedure's symbols.ProcSym
+    ProcDecl.impl_type   in an implementation module: the heading's own ProcType (its
+                           parameters as the implementation names them), else None
+
+Besides the tree the checker returns a checker.ModuleInfo (the module's scope, its
+procedures, the library and user modules it imports).
 
 Every node carries ``pos``, the position of its first token (1-based line and
 column), which is where errors about the node are reported.
@@ -14,7 +32,11 @@ change it only by adding fields with defaults, so both sides keep working.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from april_lang.symbols import ProcSym, VarSym
+    from april_lang.types import ProcType
 
 
 @dataclass(frozen=True, slots=True)
@@ -177,6 +199,9 @@ class Call(Expr):
 
     func: Expr
     args: list[Expr]
+    # Filled by the checker.
+    call_kind: str | None = field(default=None, init=False, repr=False)
+    std_name: str | None = field(default=None, init=False, repr=False)
 
 
 @dataclass(eq=False)
@@ -188,6 +213,7 @@ class Binary(Expr):
     op: str
     left: Expr
     right: Expr
+    operand_type: Any = field(default=None, init=False, repr=False)  # filled by the checker
 
 
 @dataclass(eq=False)
@@ -256,6 +282,9 @@ class ProcCall(Stmt):
 
     proc: Expr
     args: list[Expr] | None
+    # Filled by the checker, as for Call.
+    call_kind: str | None = field(default=None, init=False, repr=False)
+    std_name: str | None = field(default=None, init=False, repr=False)
 
 
 @dataclass(eq=False)
@@ -318,6 +347,7 @@ class Exit(Stmt):
 class With(Stmt):
     record: Expr
     body: list[Stmt]
+    slot: VarSym | None = field(default=None, init=False, repr=False)  # filled by the checker
 
 
 @dataclass(eq=False)
@@ -371,7 +401,9 @@ class ProcDecl(Decl):
     decls: list[Decl]
     body: list[Stmt] | None  # None when there is no BEGIN part
     end_name: Ident
-    symbol: Any = field(default=None, init=False, repr=False)
+    # Filled by the checker.
+    symbol: ProcSym | None = field(default=None, init=False, repr=False)
+    impl_type: ProcType | None = field(default=None, init=False, repr=False)
 
 
 @dataclass(eq=False)

@@ -3,7 +3,7 @@
 It walks the AST once, resolves every name through a chain of scopes, computes the
 type of every expression, folds constant expressions, and records what the compiler
 needs in the tree's annotation fields (``type``, ``symbol``, ``const_value``) and in a
-few extra attributes (documented where they are set). Errors are collected, several
+few more (ast.py lists them all: the checker -> compiler contract). Errors are collected, several
 per file; an expression whose type is wrong gets the type ERROR, which is compatible
 with everything, so one mistake reports once.
 """
@@ -18,6 +18,7 @@ from april_lang import ast as A
 from april_lang import types as T
 from april_lang.errors import CompileErrors, Diagnostic
 from april_lang.loader import ModuleLoader
+from april_lang.standard import STANDARD
 from april_lang.stdlib.native import ArgInfo, NativeModule
 from april_lang.suggest import interface_names, unexported_name_hint, unknown_name_hint
 from april_lang.symbols import (
@@ -30,20 +31,13 @@ from april_lang.symbols import (
     TypeSym,
     VarSym,
 )
+from april_lang.types import ERROR, WHOLE, is_char_like, type_name, type_size
 
-ERROR = T.Basic("<error>", "error")
-# The result of ORD, HIGH, TRUNC and bare-literal subranges: a whole number compatible with
-# both INTEGER and CARDINAL, as gm2 -fpim accepts it.
-WHOLE = T.Basic("CARDINAL", "zz")
 # Resource limits (a program beyond them is a compile error rather than a run that eats the
 # machine's memory): the size of one type (arrays are Python lists of their elements, about
 # twice this in memory), and the magnitude of a whole-number constant.
 MAX_TYPE_SIZE = 64 << 20  # bytes, as type_size counts them (INTEGER 4, REAL 8)
 MAX_WHOLE = 2**64 - 1
-
-STD_PROCS = (
-    "ABS CAP CHR FLOAT HIGH MAX MIN ODD ORD TRUNC VAL INC DEC INCL EXCL NEW DISPOSE HALT SIZE TSIZE"
-).split()
 
 
 @dataclass
@@ -99,7 +93,7 @@ def universe() -> Scope:
     scope.symbols["TRUE"] = ConstSym("TRUE", None, T.BOOLEAN, True)
     scope.symbols["FALSE"] = ConstSym("FALSE", None, T.BOOLEAN, False)
     scope.symbols["NIL"] = ConstSym("NIL", None, T.NILTYPE, None)
-    for name in STD_PROCS:
+    for name in STANDARD:
         scope.symbols[name] = StdProcSym(name, None)
     return scope
 
@@ -278,7 +272,7 @@ class Checker:
         # Union types: resolve member names to the opaque types now that all are declared.
         for sym in self.scope.symbols.values():
             if isinstance(sym, TypeSym) and isinstance(sym.type, T.Opaque) and sym.type.members:
-                sym.type.member_types = [  # type: ignore[attr-defined]
+                sym.type.member_types = [
                     self.scope.symbols[m].type for m in sym.type.members if m in self.scope.symbols
                 ]
         modsym.exports = {
@@ -659,7 +653,7 @@ class Checker:
             self.error(d.pos, "a procedure heading without body belongs in a definition module")
 
     def resolve_pointers(self) -> None:
-        for ptr, named, scope in getattr(self, "pending_pointers", []):
+        for ptr, named, scope in self.pending_pointers:
             sym = self.lookup_qual(named.name, scope)
             if isinstance(sym, TypeSym):
                 ptr.target = sym.type
@@ -889,7 +883,7 @@ class Checker:
         saved = (self.scope, self.proc, self.loop_depth, self.withs)
         self.scope, self.proc, self.loop_depth, self.withs = scope, sym, 0, []
         i = 0
-        ptype = getattr(d, "impl_type", sym.type)
+        ptype = d.impl_type or sym.type
         for fp in d.heading.params:
             for n in fp.names:
                 if i >= len(ptype.params):
@@ -984,7 +978,7 @@ class Checker:
         if isinstance(bt, T.ProcType) and isinstance(bv, T.ProcType):
             return self.proc_types_match(bt, bv)
         if isinstance(bt, T.Opaque) and bt.members:
-            return any(self.same(m, value) for m in getattr(bt, "member_types", []))
+            return any(self.same(m, value) for m in bt.member_types)
         return False
 
     def proc_types_match(self, a: T.ProcType, b: T.ProcType) -> bool:
@@ -1388,7 +1382,9 @@ class Checker:
 
     # ------------------------------------------------------------ calls
 
-    def call(self, node: A.Node, func: A.Expr, args: list[A.Expr] | None, want_value: bool) -> T.Type:
+    def call(
+        self, node: A.Call | A.ProcCall, func: A.Expr, args: list[A.Expr] | None, want_value: bool
+    ) -> T.Type:
         """A call in an expression (want_value) or as a statement. Sets node.call_kind."""
         args = args or []
         ft = self.expr(func)
@@ -1412,7 +1408,7 @@ class Checker:
                     self.error(node.pos, f"cannot convert {type_name(at)} to {type_name(sym.type)}")
                 return ERROR
             v = args[0].const_value
-            if v is not None and T.is_ordinal(sym.type) and isinstance(v, int):
+            if v is not None and T.is_ordinal(sym.type) and isinstance(v, int) and isinstance(node, A.Call):
                 node.const_value = v
             return sym.type
         if ft is ERROR:
@@ -1534,210 +1530,20 @@ class Checker:
             if addressed and not T.is_aggregate(sym.type):
                 sym.addressed = True
 
-    def std_call(self, node: A.Node, name: str, args: list[A.Expr], want_value: bool) -> T.Type:
-        functions = {
-            "ABS",
-            "CAP",
-            "CHR",
-            "FLOAT",
-            "HIGH",
-            "MAX",
-            "MIN",
-            "ODD",
-            "ORD",
-            "TRUNC",
-            "VAL",
-            "SIZE",
-            "TSIZE",
-        }
-        if want_value and name not in functions:
+    def std_call(self, node: A.Call | A.ProcCall, name: str, args: list[A.Expr], want_value: bool) -> T.Type:
+        """A call of a standard procedure: its use and its argument count here, the rest by its
+        entry in the table of standard.py."""
+        std = STANDARD[name]
+        if want_value and not std.function:
             self.error(node.pos, f"{name} is a proper procedure and returns no value")
-        if not want_value and name in functions:
+        if not want_value and std.function:
             self.error(node.pos, f"the result of function {name} is not used")
-        counts = {
-            "VAL": (2, 2),
-            "INC": (1, 2),
-            "DEC": (1, 2),
-            "INCL": (2, 2),
-            "EXCL": (2, 2),
-            "HALT": (0, 1),
-            "NEW": (1, 1),
-            "DISPOSE": (1, 1),
-        }
-        lo, hi = counts.get(name, (1, 1))
+        lo, hi = std.args
         if not lo <= len(args) <= hi:
             want = str(lo) if lo == hi else f"{lo} or {hi}"
             self.error(node.pos, f"{name} takes {want} argument{'s' if hi != 1 else ''}, found {len(args)}")
             return ERROR
-        if name in ("MAX", "MIN", "SIZE", "TSIZE") or (name == "VAL"):
-            t = self.type_arg(args[0])
-            if t is ERROR:
-                if name == "VAL":
-                    self.value_expr(args[1])
-                return ERROR
-            if name in ("SIZE", "TSIZE"):
-                node.const_value = type_size(t)
-                return WHOLE
-            if name == "VAL":
-                at = self.value_expr(args[1])
-                if at is ERROR:
-                    return ERROR
-                if not (T.is_ordinal(at) or T.is_real(at)) or not (T.is_ordinal(t) or T.is_real(t)):
-                    self.error(args[1].pos, f"VAL cannot convert {type_name(at)} to {type_name(t)}")
-                    return ERROR
-                v = args[1].const_value
-                if isinstance(v, str):
-                    self.coerce(args[1], T.CHAR)
-                    v = args[1].const_value
-                if v is not None and T.is_ordinal(t) and isinstance(v, int):
-                    lo_, hi_ = T.ordinal_range(t)
-                    if not lo_ <= v <= hi_:
-                        self.error(args[1].pos, f"VAL: {v} is out of the range of {type_name(t)}")
-                    node.const_value = bool(v) if T.base_of(t) is T.BOOLEAN else v
-                return t
-            if T.is_real(t):
-                import sys
-
-                node.const_value = sys.float_info.max if name == "MAX" else -sys.float_info.max
-                return t
-            if not T.is_ordinal(t):
-                self.error(args[0].pos, f"{name} needs an ordinal or REAL type, found {type_name(t)}")
-                return ERROR
-            lo_, hi_ = T.ordinal_range(t)
-            v = hi_ if name == "MAX" else lo_
-            node.const_value = bool(v) if T.base_of(t) is T.BOOLEAN else v
-            return t
-        if name == "HALT":
-            for a in args:
-                self.value_expr(a)
-            return ERROR
-        if name in ("NEW", "DISPOSE"):
-            t = self.value_expr(args[0])
-            need = "ALLOCATE" if name == "NEW" else "DEALLOCATE"
-            if self.scope.lookup(need) is None:
-                self.error(
-                    node.pos, f"{name} needs {need} imported from Storage (FROM Storage IMPORT {need})"
-                )
-            if t is ERROR:
-                return ERROR
-            if not isinstance(T.base_of(t), T.Pointer):
-                self.error(args[0].pos, f"{name} needs a pointer variable, found {type_name(t)}")
-                return ERROR
-            if not self.is_variable(args[0]):
-                self.error(args[0].pos, f"{name} needs a variable")
-                return ERROR
-            self.mark_written(args[0])
-            return ERROR
-        if name in ("INC", "DEC"):
-            t = self.value_expr(args[0])
-            if t is not ERROR:
-                if not T.is_ordinal(t):
-                    self.error(
-                        args[0].pos, f"{name} needs a variable of an ordinal type, found {type_name(t)}"
-                    )
-                elif not self.is_variable(args[0]):
-                    self.error(args[0].pos, f"{name} needs a variable")
-                self.mark_written(args[0])
-            if len(args) == 2:
-                st = self.value_expr(args[1])
-                if st is not ERROR and not T.is_integer(st):
-                    self.error(
-                        args[1].pos,
-                        f"type mismatch: {name} step must be a whole number, found {type_name(st)}",
-                    )
-            return ERROR
-        if name in ("INCL", "EXCL"):
-            t = self.value_expr(args[0])
-            et = self.value_expr(args[1])
-            if t is ERROR or et is ERROR:
-                return ERROR
-            st = T.base_of(t)
-            if not isinstance(st, T.SetType):
-                self.error(args[0].pos, f"{name} needs a set variable, found {type_name(t)}")
-                return ERROR
-            if not self.is_variable(args[0]):
-                self.error(args[0].pos, f"{name} needs a variable")
-            self.mark_written(args[0])
-            if (st.base is not None and not self.assignable(st.base, et, args[1])) or (
-                st.base is None and not T.is_integer(et)
-            ):
-                self.error(
-                    args[1].pos,
-                    f"type mismatch: element of {type_name(st.base or T.CARDINAL)} expected, "
-                    f"found {type_name(et)}",
-                )
-                return ERROR
-            self.coerce(args[1], st.base or T.CARDINAL)
-            return ERROR
-        # one-argument functions
-        a = args[0]
-        t = self.value_expr(a)
-        if t is ERROR:
-            return ERROR
-        v = a.const_value
-        bt = T.base_of(t)
-        if name == "ABS":
-            if not (T.is_integer(t) or T.is_real(t)):
-                return self.std_arg_error(a, name, "a number", t)
-            if v is not None:
-                node.const_value = abs(v)
-            return bt
-        if name == "ODD":
-            if not T.is_integer(t):
-                return self.std_arg_error(a, name, "a whole number", t)
-            if v is not None:
-                node.const_value = bool(v % 2)
-            return T.BOOLEAN
-        if name == "CAP":
-            if not is_char_like(t):
-                return self.std_arg_error(a, name, "a CHAR", t)
-            self.coerce(a, T.CHAR)
-            v = a.const_value
-            if v is not None:
-                node.const_value = ord(chr(v).upper()) if 97 <= v <= 122 else v
-            return T.CHAR
-        if name == "CHR":
-            if not T.is_integer(t):
-                return self.std_arg_error(a, name, "a whole number", t)
-            if v is not None:
-                if not 0 <= v <= 255:
-                    self.error(a.pos, f"CHR({v}) is out of the range of CHAR")
-                node.const_value = v
-            return T.CHAR
-        if name == "FLOAT":
-            if not T.is_integer(t):
-                return self.std_arg_error(a, name, "a whole number", t)
-            if v is not None:
-                node.const_value = float(v)
-            return T.REAL
-        if name == "ORD":
-            if not (T.is_ordinal(t) or is_char_like(t)):
-                return self.std_arg_error(a, name, "a value of an ordinal type", t)
-            if isinstance(t, T.StringType):
-                self.coerce(a, T.CHAR)
-            v = a.const_value
-            if v is not None:
-                node.const_value = int(v)
-                return T.ZZ  # a constant ORD mixes with INTEGER and CARDINAL
-            return T.CARDINAL  # as in gm2: ORD(c) + i with an INTEGER i is a type error
-        if name == "TRUNC":
-            if not T.is_real(t):
-                return self.std_arg_error(a, name, "a REAL", t)
-            if v is not None:
-                node.const_value = int(v)
-            return WHOLE
-        if name == "HIGH":
-            if isinstance(bt, T.Array):
-                node.const_value = bt.length - 1  # gm2: the element count less one, whatever the bounds
-                return WHOLE
-            if isinstance(bt, T.OpenArray):
-                return WHOLE
-            return self.std_arg_error(a, name, "an array", t)
-        return ERROR
-
-    def std_arg_error(self, a: A.Expr, name: str, what: str, t: T.Type) -> T.Type:
-        self.error(a.pos, f"type mismatch: {name} needs {what}, found {type_name(t)}")
-        return ERROR
+        return std.check(self, node, args)
 
     def type_arg(self, e: A.Expr) -> T.Type:
         if isinstance(e, A.Name | A.Field):
@@ -1962,18 +1768,6 @@ def is_pointer_opaque(t: T.Type) -> bool:
     return isinstance(t, T.Opaque) and t.pointer
 
 
-def is_char_like(t: T.Type) -> bool:
-    return T.base_of(t) is T.CHAR or (isinstance(t, T.StringType) and t.length == 1)
-
-
-def type_name(t: T.Type | None) -> str:
-    if t is None:
-        return "no type"
-    if isinstance(t, T.StringType):
-        return "CHAR" if t.length == 1 else f"string of length {t.length}"
-    return str(t)
-
-
 def describe_sym(sym: Symbol) -> str:
     kinds = {
         TypeSym: "type",
@@ -1992,18 +1786,3 @@ def describe_expr(e: A.Expr) -> str:
     if isinstance(e, A.Field):
         return f"{describe_expr(e.base)}.{e.name}"
     return "expression"
-
-
-def type_size(t: T.Type) -> int:
-    b = T.base_of(t)
-    if isinstance(b, T.Array):
-        return b.length * type_size(b.elem)
-    if isinstance(b, T.Record):
-        return sum(type_size(f.type) for f in b.fields.values())
-    if b is T.CHAR or b is T.BOOLEAN:
-        return 1
-    if isinstance(b, T.Basic) and b.kind == "real":
-        return 8
-    if isinstance(b, T.Pointer | T.ProcType | T.Opaque):
-        return 8
-    return 4

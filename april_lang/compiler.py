@@ -11,9 +11,11 @@ from typing import Any
 
 from april_lang import ast as A
 from april_lang import types as T
-from april_lang.checker import WHOLE, ModuleInfo, UnitInfo, WithField
+from april_lang.checker import ModuleInfo, UnitInfo, WithField
 from april_lang.chunk import Code, NativeProc, Program
+from april_lang.standard import STANDARD
 from april_lang.symbols import ProcSym, VarSym
+from april_lang.types import arith_kind, range_of
 
 CMP_OPS = {"=": "EQ", "#": "NE", "<": "LT", "<=": "LE", ">": "GT", ">=": "GE"}
 NEGATED = {"EQ": "NE", "NE": "EQ", "LT": "GE", "GE": "LT", "GT": "LE", "LE": "GT"}
@@ -29,17 +31,6 @@ def shape_of(t: T.Type) -> Any:
     if isinstance(b, T.Record):
         return ("R", tuple(shape_of(f.type) for f in b.fields.values()))
     return None
-
-
-def arith_kind(t: T.Type) -> str:
-    b = T.base_of(t)
-    if T.is_real(b):
-        return "R"
-    if b is T.CARDINAL:
-        return "C"
-    if b is T.INTEGER or b is T.LONGINT:
-        return "I"
-    return "Z"
 
 
 class Compiler:
@@ -419,7 +410,7 @@ class Compiler:
             return
         self.expr(e.left)
         self.expr(e.right)
-        t = getattr(e, "operand_type", e.left.type)
+        t = e.operand_type or e.left.type
         if isinstance(T.base_of(t), T.SetType):
             ops = {
                 "+": "SET_OR",
@@ -466,13 +457,15 @@ class Compiler:
 
     # ------------------------------------------------------------ calls
 
-    def call(self, node: A.Node, args: list[A.Expr] | None) -> None:
+    def call(self, node: A.Call | A.ProcCall, args: list[A.Expr] | None) -> None:
         args = args or []
-        kind = getattr(node, "call_kind", None)
-        func = node.func if isinstance(node, A.Call) else node.proc  # type: ignore[attr-defined]
+        kind = node.call_kind
+        func = node.func if isinstance(node, A.Call) else node.proc
         self.pos = node.pos
         if kind == "std":
-            self.std_call(node, node.std_name, args)  # type: ignore[attr-defined]
+            compile_std = STANDARD[node.std_name or ""].compile
+            assert compile_std is not None, "a constant standard function is compiled as its value"
+            compile_std(self, node, args)
             return
         if kind == "transfer":
             self.expr(args[0])
@@ -586,78 +579,6 @@ class Compiler:
             self.store_var(simple)
         else:
             self.emit("STORE_REF", pos=pos)
-
-    def std_call(self, node: A.Node, name: str, args: list[A.Expr]) -> None:
-        pos = node.pos
-        if name in ("INC", "DEC"):
-            target = args[0]
-            simple = self.load_for_update(target)
-            if len(args) == 2:
-                self.expr(args[1])
-            else:
-                self.const(1)
-            t = target.type
-            # CHAR and enumerations step unchecked: the range check below catches overflow.
-            kind = arith_kind(t) if T.is_integer(t) else "U"
-            self.emit("ADD" if name == "INC" else "SUB", kind, pos=pos)
-            lo, hi = range_of(t)
-            if lo is not None and (isinstance(t, T.Subrange) or kind == "U"):
-                self.emit("CHECK", lo, hi, pos=pos)
-            self.store_after_update(simple, pos)
-            return
-        if name in ("INCL", "EXCL"):
-            target = args[0]
-            st = T.base_of(target.type)
-            simple = self.load_for_update(target)
-            self.expr(args[1])
-            self.emit(name, st.lo, st.hi, pos=args[1].pos)
-            self.store_after_update(simple, pos)
-            return
-        if name in ("NEW", "DISPOSE"):
-            simple = self.simple_var(args[0])
-            if simple is None:
-                self.reference(args[0])
-            if name == "NEW":
-                target = T.base_of(args[0].type).target
-                self.emit("NEW", self.shape_const(target), pos=pos)
-            else:
-                self.emit("DISPOSE", pos=pos)
-            if simple is not None:
-                self.store_var(simple)
-            else:
-                self.emit("STORE_REF", pos=pos)
-            return
-        if name == "HALT":
-            self.emit("HALT", pos=pos)
-            return
-        if node.const_value is not None:  # type: ignore[attr-defined]
-            self.const(node.const_value)  # type: ignore[attr-defined]
-            return
-        if name == "VAL":
-            self.expr(args[1])
-            self.convert(args[1].type, args[0].symbol.type, pos)
-            return
-        a = args[0]
-        self.expr(a)
-        if name == "ABS":
-            self.emit("ABS", arith_kind(a.type), pos=pos)
-        elif name == "ODD":
-            self.emit("ODD", pos=pos)
-        elif name == "CAP":
-            self.emit("CAP", pos=pos)
-        elif name == "CHR":
-            self.emit("CHECK", 0, 255, pos=pos)
-        elif name == "FLOAT":
-            self.emit("FLOAT", pos=pos)
-        elif name == "ORD":
-            if T.base_of(a.type) is T.BOOLEAN:
-                self.emit("TO_INT", pos=pos)
-        elif name == "TRUNC":
-            self.emit("TRUNC", pos=pos)
-        elif name == "HIGH":
-            self.emit("HIGH", pos=pos)
-        else:
-            raise AssertionError(name)
 
     # ------------------------------------------------------------ statements
 
@@ -796,24 +717,6 @@ class Compiler:
         k = len(self.prog.constants)
         self.prog.constants.append((table, tuple(ranges), default))
         self.code.instrs[jump] = ("CASE_JUMP", k, 0)
-
-
-def range_of(t: T.Type) -> tuple[int | None, int | None]:
-    """The value range a variable of type t must keep, or (None, None) when it needs no check."""
-    if isinstance(t, T.Subrange):
-        return t.lo, t.hi
-    b = T.base_of(t)
-    if b is T.CARDINAL:
-        return 0, T.CARD_MAX
-    if b is T.INTEGER or b is T.LONGINT:
-        return T.INT_MIN, T.INT_MAX
-    if b is T.CHAR:
-        return 0, 255
-    if isinstance(b, T.Enum) and b is not T.BOOLEAN:
-        return 0, len(b.values) - 1
-    if b is WHOLE or b is T.ZZ:
-        return None, None
-    return None, None
 
 
 def compile_program(mod: A.Module, info: ModuleInfo, filename: str, source: str) -> Program:

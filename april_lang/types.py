@@ -124,6 +124,7 @@ class Opaque(Type):
 
     module: str = ""
     members: tuple[str, ...] = ()  # for a union type: the member type names
+    member_types: list[Type] = field(default_factory=list)  # and those types (set by the checker)
     # The type the implementation module declares for it: set only while that implementation
     # is checked (there the opaque type is the full type; everywhere else it is opaque).
     full: Type | None = None
@@ -217,3 +218,68 @@ def zero_value(t: Type) -> Any:
     if isinstance(b, Record):
         return [zero_value(f.type) for f in b.fields.values()]
     return None  # pointers, procedures, opaque values
+
+
+# The type of an expression found wrong: compatible with everything, so one mistake reports once.
+ERROR = Basic("<error>", "error")
+# The result of ORD, HIGH, TRUNC and bare-literal subranges: a whole number compatible with
+# both INTEGER and CARDINAL, as gm2 -fpim accepts it.
+WHOLE = Basic("CARDINAL", "zz")
+
+
+def is_char_like(t: Type) -> bool:
+    return base_of(t) is CHAR or (isinstance(t, StringType) and t.length == 1)
+
+
+def type_name(t: Type | None) -> str:
+    """A type as error messages name it."""
+    if t is None:
+        return "no type"
+    if isinstance(t, StringType):
+        return "CHAR" if t.length == 1 else f"string of length {t.length}"
+    return str(t)
+
+
+def type_size(t: Type) -> int:
+    """The size of a value of type t in bytes, as SIZE and TSIZE give it (INTEGER 4, REAL 8)."""
+    b = base_of(t)
+    if isinstance(b, Array):
+        return b.length * type_size(b.elem)
+    if isinstance(b, Record):
+        return sum(type_size(f.type) for f in b.fields.values())
+    if b is CHAR or b is BOOLEAN:
+        return 1
+    if isinstance(b, Basic) and b.kind == "real":
+        return 8
+    if isinstance(b, Pointer | ProcType | Opaque):
+        return 8
+    return 4
+
+
+def arith_kind(t: Type) -> str:
+    """How arithmetic instructions compute on values of type t (opcodes.py): R real, C CARDINAL,
+    I INTEGER, Z an untyped whole number."""
+    b = base_of(t)
+    if is_real(b):
+        return "R"
+    if b is CARDINAL:
+        return "C"
+    if b is INTEGER or b is LONGINT:
+        return "I"
+    return "Z"
+
+
+def range_of(t: Type) -> tuple[int | None, int | None]:
+    """The value range a variable of type t must keep, or (None, None) when it needs no check."""
+    if isinstance(t, Subrange):
+        return t.lo, t.hi
+    b = base_of(t)
+    if b is CARDINAL:
+        return 0, CARD_MAX
+    if b is INTEGER or b is LONGINT:
+        return INT_MIN, INT_MAX
+    if b is CHAR:
+        return 0, 255
+    if isinstance(b, Enum) and b is not BOOLEAN:
+        return 0, len(b.values) - 1
+    return None, None
