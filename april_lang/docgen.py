@@ -87,7 +87,9 @@ MEANINGS: dict[str, dict[str, str]] = {
         "ForceSensor": "the wrist force/torque sensor, for CompMove",
         "ProxSensor": "the six IR proximity sensors, for CompMove",
         "Und": "an undefined setpoint component: it takes no part in the error",
-        "Speed": "the nominal Cartesian speed of MoveS and CompMove, mm/s",
+        "Speed": "the nominal Cartesian speed of MoveS and CompMove, mm/s (a motion whose tool runs into a "
+        "solid of the cell slows to the impact speed the wrist sensor survives, 45 mm/s on steel: "
+        "docs/safety.md)",
         "Move": "joint-interpolated motion to the tool pose f",
         "MoveS": "straight-line motion to the tool pose f",
         "MoveJ": "joint motion to the given joint angles, degrees",
