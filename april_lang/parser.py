@@ -8,12 +8,12 @@ Each returns the AST (april_lang/ast.py) or raises CompileErrors, whatever the
 input.  (filename is accepted for symmetry with the other passes; diagnostics
 carry positions only, the caller names the file when it prints them.)
 
-Comments are blanked by the pre-pass of comments.py; one lark LALR(1) parser over
+Comments are blanked by the pre-pass of comments.py; one LALR(1) parser over
 grammar/modula2.lark then lexes and parses, and builds the AST while it parses:
 the methods of _Builder are its reduction callbacks, so no parse tree is made.
-The parser is built once per process; lark caches its tables on disk, in a folder of
-the user's own (parse_cache.py: never the shared temp folder), so a process start does
-not recompute them.
+Its tables are lark's (made by lark_tables.py into grammar/tables.py, a Python module
+loaded from its cached bytecode) and its engine is lalr.py, lark's LALR parser cut to
+what is used here: a process start needs neither lark nor its grammar compiler.
 
 Every failure is a CompileErrors (errors.py).  A syntax error is described the
 way a compiler would ("missing ';'"), then the parser repairs the parse -- by
@@ -26,17 +26,16 @@ token or two after it, are not reported.  So no cascade follows the first error.
 from __future__ import annotations
 
 import functools
+import os
 import re
 from copy import copy
 from itertools import islice
 from typing import Any, NamedTuple
 
-from lark import Lark, Token, Transformer, UnexpectedCharacters, UnexpectedInput, UnexpectedToken, v_args
-from lark.parsers.lalr_analysis import Shift
-
 from april_lang import ast
 from april_lang.comments import Cleaned, LineIndex, blank_comments
 from april_lang.errors import CompileErrors, Diagnostic
+from april_lang.lalr import Parser, ParserState, Token, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 
 Item = ast.Import | ast.Decl | ast.Stmt
 
@@ -64,21 +63,22 @@ def parse_repl(source: str) -> list[Item]:
 
 
 @functools.cache
-def _lark() -> Lark:
-    import lark
+def _parser() -> Parser:
+    return Parser(_tables(), _Builder())
 
-    from april_lang.parse_cache import cache_file
 
-    return Lark.open(
-        "grammar/modula2.lark",
-        rel_to=__file__,
-        parser="lalr",
-        lexer="basic",
-        start=["module", "definition", "repl"],
-        transformer=_Builder(),
-        maybe_placeholders=True,
-        cache=cache_file(lark.__version__),
-    )
+@functools.cache
+def _tables() -> Any:
+    """grammar/tables.py, if it was made from the grammar as it is; else tables made now, by lark."""
+    from april_lang.grammar import tables
+
+    with open(os.path.join(os.path.dirname(__file__), "grammar", "modula2.lark"), encoding="utf-8") as f:
+        grammar = f.read()
+    if tables.GRAMMAR == grammar:
+        return tables
+    from april_lang.lark_tables import build  # the grammar changed: remake grammar/tables.py
+
+    return build(grammar)
 
 
 def _parse(source: str, start: str) -> Any:
@@ -87,7 +87,7 @@ def _parse(source: str, start: str) -> Any:
     errors = _SyntaxErrors(cleaned.text)
     result = None
     try:
-        result = _lark().parse(cleaned.text, start=start, on_error=errors.recover)
+        result = _parser().parse(cleaned.text, start, errors.recover)
     except UnexpectedInput as failure:
         errors.stop(failure)
     except _NodeError as failure:
@@ -199,7 +199,7 @@ class _SyntaxErrors:
     def recover(self, error: UnexpectedInput) -> bool:
         """Record error and repair the parse; True to go on parsing.
 
-        (After an illegal character lark skips it; after a repair it reads on.)
+        (After an illegal character the lexer skips it; after a repair it reads on.)
         """
         self._last = error
         preferred = self._note(error)
@@ -230,7 +230,7 @@ class _SyntaxErrors:
         if not isinstance(error, UnexpectedToken) or error.token.type == "$END":
             self._record_end(error)
             return None
-        if error.interactive_parser is None:  # raised outside lark's parse loop: no state to study
+        if error.parser is None:  # raised outside the parse loop (by a repair): no state to study
             self._record(error.token.start_pos, error.token.end_pos, f"unexpected {_shown(error.token)}")
             return None
         word = _lower_case_reserved_word(error)
@@ -277,8 +277,7 @@ class _SyntaxErrors:
     def _describe(self, error: UnexpectedToken) -> tuple[str, list[str] | None]:
         """The message for an unexpected token, and terminals whose insertion recovers."""
         token = error.token
-        state = error.interactive_parser.parser_state
-        conf = state.parse_conf
+        state = _state(error)
         expected = _expected(error)
         after = state.value_stack[-1] if state.value_stack else None
         shown = _shown(token)
@@ -288,7 +287,7 @@ class _SyntaxErrors:
             if not guess:
                 continue
             for insertion in _insertions(missing):
-                if _accepts(conf, state.state_stack, [*insertion, token.type]):
+                if _accepts(state, state.state_stack, [*insertion, token.type]):
                     return f"missing {_spelling(missing)}", insertion
         if "ASSIGN" in expected and "LPAR" in expected:
             return f"expected ':=' or '(' after a designator, found {shown}", None
@@ -321,18 +320,24 @@ def _expected(error: UnexpectedToken) -> set[str]:
 
     (LALR merges states, so some of those lark lists fail after a reduction or two.)
     """
-    state = error.interactive_parser.parser_state
-    return {kind for kind in error.expected if _accepts(state.parse_conf, state.state_stack, [kind])}
+    state = _state(error)
+    return {kind for kind in error.expected if _accepts(state, state.state_stack, [kind])}
+
+
+def _state(error: UnexpectedToken) -> ParserState:
+    """The automaton stopped at the error."""
+    assert error.parser is not None
+    return error.parser.parser_state
 
 
 def _first_sound_repair(error: UnexpectedToken, preferred: _Repair | None) -> _Repair | None:
     """The first candidate repair after which the parser accepts the next tokens."""
-    state = error.interactive_parser.parser_state
+    state = _state(error)
     ahead = _lookahead(error, SOUND_TOKENS)
     for repair in _candidate_repairs(error, preferred):
         stack = state.state_stack[: len(state.state_stack) - repair.popped]
         kinds = [*repair.inserted, *([] if repair.skip else [error.token.type]), *ahead]
-        if _accepts(state.parse_conf, stack, kinds):
+        if _accepts(state, stack, kinds):
             return repair
     return None
 
@@ -341,7 +346,7 @@ def _candidate_repairs(error: UnexpectedToken, preferred: _Repair | None):
     """Repairs to try, the likeliest first: the message's, then the classic ones."""
     if preferred is not None:
         yield preferred
-    values = error.interactive_parser.parser_state.value_stack
+    values = _state(error).value_stack
     for popped in range(1, min(MAX_POPPED, len(values)) + 1):
         if _opens_block(values[-popped]):
             break  # dropping it would make the parser forget a procedure, IF, ...
@@ -362,10 +367,11 @@ def _opens_block(value: Any) -> bool:
 
 def _lookahead(error: UnexpectedToken, count: int) -> list[str]:
     """The kinds of the (at most count) tokens after the offending one; $END if the input ends."""
-    thread = copy(error.interactive_parser.lexer_thread)
+    assert error.parser is not None
+    thread = copy(error.parser.lexer_thread)
     kinds: list[str] = []
     try:
-        for token in thread.lex(error.interactive_parser.parser_state):
+        for token in thread.lex():
             kinds.append(token.type)
             if len(kinds) == count:
                 return kinds
@@ -375,7 +381,8 @@ def _lookahead(error: UnexpectedToken, count: int) -> list[str]:
 
 
 def _apply(error: UnexpectedToken, repair: _Repair) -> None:
-    parser = error.interactive_parser
+    parser = error.parser
+    assert parser is not None
     state = parser.parser_state
     if repair.popped:
         del state.state_stack[-repair.popped :]
@@ -419,26 +426,26 @@ def _open_procedure_name(values: list) -> str:
     return "_"
 
 
-def _accepts(conf: Any, state_stack: list, kinds: list[str]) -> bool:
+def _accepts(state: ParserState, state_stack: list[int], kinds: list[str]) -> bool:
     """Whether the LALR automaton would shift tokens of these kinds in turn ($END: accept).
 
-    Runs the parse table (conf, lark's ParseConf) on a copy of the state stack only,
+    Runs the parse table of state (lalr.ParseTable) on a copy of the state stack only,
     so no callback runs.
     """
-    table, stack = conf.states, list(state_stack)
+    actions, rules, stack = state.table.actions, state.table.rules, list(state_stack)
     for kind in kinds:
         while True:
-            action = table[stack[-1]].get(kind)
+            action = actions[stack[-1]].get(kind)
             if action is None:
                 return False
-            what, arg = action
-            if what is Shift:
-                stack.append(arg)
+            if action >= 0:  # shift
+                stack.append(action)
                 break
-            if arg.expansion:
-                del stack[-len(arg.expansion) :]
-            stack.append(table[stack[-1]][arg.origin.name][1])
-            if kind == "$END" and stack[-1] == conf.end_state:
+            rule = rules[-action - 1]  # reduce, then go
+            if rule.size:
+                del stack[-rule.size :]
+            stack.append(actions[stack[-1]][rule.origin])
+            if kind == "$END" and stack[-1] == state.end_state:
                 break
     return True
 
@@ -448,12 +455,12 @@ def _lower_case_reserved_word(error: UnexpectedToken) -> Token | None:
 
     `if x > 0 THEN`: the parse fails at x, but the mistake is `if`.
     """
-    state, token = error.interactive_parser.parser_state, error.token
-    conf, stack = state.parse_conf, state.state_stack
-    if _is_reserved_in_lower_case(token) and _accepts(conf, stack, [token.upper()]):
+    state, token = _state(error), error.token
+    stack = state.state_stack
+    if _is_reserved_in_lower_case(token) and _accepts(state, stack, [token.upper()]):
         return token
     before = state.value_stack[-1] if state.value_stack else None
-    if _is_reserved_in_lower_case(before) and _accepts(conf, stack[:-1], [before.upper(), token.type]):
+    if _is_reserved_in_lower_case(before) and _accepts(state, stack[:-1], [before.upper(), token.type]):
         return before
     return None
 
@@ -469,8 +476,8 @@ def _is_reserved_in_lower_case(value: Any) -> bool:
 
 @functools.cache
 def _reserved_words() -> frozenset[str]:
-    terminals = _lark().terminals
-    return frozenset(t.name for t in terminals if t.name.isalpha() and t.pattern.value == t.name)
+    patterns = _tables().PATTERNS
+    return frozenset(name for name, text in patterns.items() if name.isalpha() and text == name)
 
 
 def _describe_end(expected: set[str]) -> str:
@@ -499,10 +506,8 @@ def _spelling(terminal: str) -> str:
     """How an expected terminal is named in a message: 'END', ';', identifier."""
     if terminal in TERMINAL_WORDS:
         return TERMINAL_WORDS[terminal]
-    try:
-        return f"'{_lark().get_terminal(terminal).pattern.value}'"
-    except KeyError:
-        return terminal
+    text = _tables().PATTERNS.get(terminal)
+    return terminal if text is None else f"'{text}'"
 
 
 def _end_name_errors(unit: Any) -> list[Diagnostic]:
@@ -585,8 +590,7 @@ class _Export(NamedTuple):
 _OPERATOR_NAMES = {"&": "AND", "<>": "#", "~": "NOT"}
 
 
-@v_args(inline=True)
-class _Builder(Transformer):
+class _Builder:
     """One method per grammar rule (or alias): the children in, the AST node out."""
 
     # ---- names

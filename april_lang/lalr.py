@@ -1,0 +1,327 @@
+"""The engine of the parser: a lexer and an LALR(1) shift-reduce automaton run from the tables of
+grammar/tables.py, which lark computes from grammar/modula2.lark (april_lang/lark_tables.py).
+
+It is lark's LALR parser with its basic lexer, cut to what APRIL uses, so that a process start
+needs neither lark nor its grammar compiler: the tables are a Python module, loaded from its cached
+bytecode. It behaves as lark 1.x does with ``maybe_placeholders=True`` and ``on_error``, token for
+token and error for error: the same terminals in the same order, reserved words re-typed from
+identifiers, placeholders (None) for missing ``[optional]`` parts, ``_rules`` spliced into their
+parent, ``?rules`` of one child replaced by it, and the same resumption after an error.
+
+    Parser(tables, builder).parse(text, start, on_error) -> the value of the start symbol
+
+``builder`` has a method per rule (the rule's alias or name), which gets the rule's children
+and returns its value. ``on_error(error)`` gets each UnexpectedCharacters or UnexpectedToken; it
+may repair the parse through ``error.parser`` (the automaton's state and the lexer's, see
+ParserState and LexerState), and returns True to resume or False to stop (the error is raised).
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Callable, Iterator
+from copy import copy
+from typing import Any
+
+
+class Token(str):
+    """A token: its text (the str), its terminal (``type``) and where it is in the input."""
+
+    type: str
+    start_pos: int
+    line: int
+    column: int
+    end_line: int
+    end_column: int
+    end_pos: int
+
+    def __new__(
+        cls,
+        kind: str,
+        value: str,
+        start_pos: int = 0,
+        line: int = 1,
+        column: int = 1,
+        end_line: int = 1,
+        end_column: int = 1,
+        end_pos: int = 0,
+    ) -> Token:
+        token = super().__new__(cls, value)
+        token.type = kind
+        token.start_pos, token.line, token.column = start_pos, line, column
+        token.end_line, token.end_column, token.end_pos = end_line, end_column, end_pos
+        return token
+
+    @classmethod
+    def new_borrow_pos(cls, kind: str, value: str, borrow: Token) -> Token:
+        """A token of another kind and text at the place of ``borrow``."""
+        b = borrow
+        return cls(kind, value, b.start_pos, b.line, b.column, b.end_line, b.end_column, b.end_pos)
+
+    def __repr__(self) -> str:
+        return f"Token({self.type!r}, {str(self)!r})"
+
+
+# ---------------------------------------------------------------- errors
+
+
+class UnexpectedInput(Exception):
+    """A syntax error; ``parser`` is the parse stopped there (set when the automaton ran)."""
+
+    parser: Resumable | None = None
+
+
+class UnexpectedCharacters(UnexpectedInput):
+    """No terminal matches the input at pos_in_stream."""
+
+    def __init__(self, text: str, pos: int, line: int, column: int):
+        super().__init__(f"no terminal matches {text[pos]!r} at line {line} col {column}")
+        self.pos_in_stream, self.line, self.column = pos, line, column
+        self.char = text[pos]
+
+
+class UnexpectedToken(UnexpectedInput):
+    """The automaton has no move for the token; ``expected``: the terminals it has moves for."""
+
+    def __init__(self, token: Token, expected: set[str]):
+        super().__init__(f"unexpected token {token!r}, expected one of {sorted(expected)}")
+        self.token, self.expected = token, expected
+        self.pos_in_stream, self.line, self.column = token.start_pos, token.line, token.column
+
+
+# ---------------------------------------------------------------- the lexer
+
+
+class LexerState:
+    """Where the lexer is in the text (a copy lexes ahead without moving the original)."""
+
+    def __init__(self, text: str, pos: int = 0, line: int = 1, line_start: int = 0):
+        self.text, self.pos, self.line, self.line_start = text, pos, line, line_start
+        self.last_token: Token | None = None
+
+    def __copy__(self) -> LexerState:
+        state = LexerState(self.text, self.pos, self.line, self.line_start)
+        state.last_token = self.last_token
+        return state
+
+    @property
+    def column(self) -> int:
+        return self.pos - self.line_start + 1
+
+    def advance(self, value: str, newlines: bool = True) -> None:
+        """Move past value (the text at pos)."""
+        if newlines:
+            count = value.count("\n")
+            if count:
+                self.line += count
+                self.line_start = self.pos + value.rindex("\n") + 1
+        self.pos += len(value)
+
+
+class Lexer:
+    """lark's basic lexer: at each place the first terminal of the list that matches, reserved
+    words re-typed (an identifier spelt as one), ignored terminals (blanks) skipped."""
+
+    def __init__(self, tables: Any):
+        pattern = "|".join(f"(?P<{name}>{regexp})" for name, regexp in tables.TOKENS)
+        self.scanner = re.compile(pattern)
+        self.retype: dict[str, dict[str, str]] = tables.RETYPE
+        self.ignore: frozenset[str] = tables.IGNORE
+        self.newlines: frozenset[str] = tables.NEWLINES
+
+    def lex(self, state: LexerState) -> Iterator[Token]:
+        while (token := self.next_token(state)) is not None:
+            yield token
+
+    def next_token(self, state: LexerState) -> Token | None:
+        text = state.text
+        while state.pos < len(text):
+            found = self.scanner.match(text, state.pos)
+            if found is None:
+                raise UnexpectedCharacters(text, state.pos, state.line, state.column)
+            value, kind = found.group(), found.lastgroup
+            assert kind is not None
+            start, line, column = state.pos, state.line, state.column
+            state.advance(value, kind in self.newlines)
+            if kind in self.ignore:
+                continue
+            retyped = self.retype.get(kind)
+            if retyped is not None:
+                kind = retyped.get(value, kind)
+            token = Token(kind, value, start, line, column, state.line, state.column, state.pos)
+            state.last_token = token
+            return token
+        return None
+
+
+class LexerThread:
+    """A lexer and its place in one text."""
+
+    def __init__(self, lexer: Lexer, state: LexerState):
+        self.lexer, self.state = lexer, state
+
+    def lex(self) -> Iterator[Token]:
+        return self.lexer.lex(self.state)
+
+    def __copy__(self) -> LexerThread:
+        return LexerThread(self.lexer, copy(self.state))
+
+
+# ---------------------------------------------------------------- the automaton
+
+
+class Rule:
+    """A production as the automaton reduces it: ``origin`` (its nonterminal), ``size`` (symbols
+    popped) and ``build`` (children -> value)."""
+
+    def __init__(self, origin: str, size: int, build: Callable[[list], Any]):
+        self.origin, self.size, self.build = origin, size, build
+
+
+class ParseTable:
+    """ACTIONS[state][symbol]: n >= 0 shifts (or, on a nonterminal, goes) to state n; n < 0
+    reduces by rule -n - 1. START and END: the first and the accepting state of each start symbol."""
+
+    def __init__(self, tables: Any, rules: list[Rule]):
+        self.actions: list[dict[str, int]] = tables.ACTIONS
+        self.rules = rules
+        self.start_states: dict[str, int] = tables.START
+        self.end_states: dict[str, int] = tables.END
+
+
+class ParserState:
+    """The automaton's stacks: states, and the values of the symbols parsed."""
+
+    def __init__(self, table: ParseTable, start: str):
+        self.table = table
+        self.end_state = table.end_states[start]
+        self.state_stack = [table.start_states[start]]
+        self.value_stack: list[Any] = []
+
+    def feed_token(self, token: Token, is_end: bool = False) -> Any:
+        """Shift the token, after the reductions it calls for; at the end, the start symbol's value."""
+        states, values = self.state_stack, self.value_stack
+        actions, rules = self.table.actions, self.table.rules
+        while True:
+            row = actions[states[-1]]
+            action = row.get(token.type)
+            if action is None:
+                raise UnexpectedToken(token, {s for s in row if s.isupper()})
+            if action >= 0:
+                states.append(action)
+                values.append(token)
+                return None
+            rule = rules[-action - 1]
+            if rule.size:
+                children = values[-rule.size :]
+                del states[-rule.size :]
+                del values[-rule.size :]
+            else:
+                children = []
+            value = rule.build(children)
+            states.append(actions[states[-1]][rule.origin])
+            values.append(value)
+            if is_end and states[-1] == self.end_state:
+                return value
+
+
+class Resumable:
+    """A parse stopped at an error: its automaton and lexer, to repair and resume."""
+
+    def __init__(self, parser: Parser, parser_state: ParserState, lexer_thread: LexerThread):
+        self.parser, self.parser_state, self.lexer_thread = parser, parser_state, lexer_thread
+
+    def feed_token(self, token: Token) -> Any:
+        return self.parser_state.feed_token(token, token.type == "$END")
+
+    def resume_parse(self) -> Any:
+        return self.parser.parse_from_state(
+            self.parser_state, self.lexer_thread, self.lexer_thread.state.last_token
+        )
+
+
+class Parser:
+    def __init__(self, tables: Any, builder: Any):
+        self.lexer = Lexer(tables)
+        self.table = ParseTable(tables, [Rule(r[0], r[1], rule_builder(r, builder)) for r in tables.RULES])
+
+    def parse(self, text: str, start: str, on_error: Callable[[UnexpectedInput], bool] | None = None) -> Any:
+        thread = LexerThread(self.lexer, LexerState(text))
+        try:
+            return self.parse_from_state(ParserState(self.table, start), thread)
+        except UnexpectedInput as error:
+            if on_error is None:
+                raise
+            return self.recover(error, on_error)
+
+    def recover(self, error: UnexpectedInput, on_error: Callable[[UnexpectedInput], bool]) -> Any:
+        """Hand each error to on_error and resume, as lark does: after an illegal character the
+        lexer skips it unless on_error moved it; the same end of input twice stops."""
+        while True:
+            assert error.parser is not None
+            lexer_state = error.parser.lexer_thread.state
+            pos = lexer_state.pos
+            if not on_error(error):
+                raise error
+            if isinstance(error, UnexpectedCharacters) and pos == lexer_state.pos:
+                lexer_state.advance(lexer_state.text[pos : pos + 1])
+            try:
+                return error.parser.resume_parse()
+            except UnexpectedToken as again:
+                assert again.parser is not None
+                if (
+                    isinstance(error, UnexpectedToken)
+                    and error.token.type == again.token.type == "$END"
+                    and error.parser.parser_state is again.parser.parser_state
+                ):
+                    raise again from None
+                error = again
+            except UnexpectedCharacters as again:
+                error = again
+
+    def parse_from_state(
+        self, state: ParserState, thread: LexerThread, last_token: Token | None = None
+    ) -> Any:
+        try:
+            token = last_token
+            for token in thread.lex():
+                state.feed_token(token)
+            end = Token.new_borrow_pos("$END", "", token) if token else Token("$END", "", 0, 1, 1)
+            return state.feed_token(end, True)
+        except UnexpectedInput as error:
+            error.parser = Resumable(self, state, thread)
+            raise
+
+
+def rule_builder(rule: tuple, builder: Any) -> Callable[[list], Any]:
+    """children -> value for one rule of RULES: (origin, size, name, expand1, include, nones).
+
+    include lists the children kept, as (index, spliced, placeholders before it): anonymous
+    tokens are dropped, a ``_rule``'s children spliced in, None put where an [optional] part is
+    missing (and ``nones`` more at the end); then a ``?rule`` of one child gives that child, a
+    ``_rule`` its children (a list, spliced by its parent), any other the builder's method.
+    """
+    _origin, _size, name, expand1, include, nones = rule
+    method = getattr(builder, name, None) if name is not None else None
+
+    def build(children: list) -> Any:
+        if include is None:
+            kept = children
+        else:
+            kept = []
+            for index, spliced, placeholders in include:
+                if placeholders:
+                    kept += [None] * placeholders
+                if spliced:
+                    kept += children[index]
+                else:
+                    kept.append(children[index])
+            if nones:
+                kept += [None] * nones
+        if expand1 and len(kept) == 1:
+            return kept[0]
+        if method is None:
+            return kept  # a _rule: its parent splices it
+        return method(*kept)
+
+    return build

@@ -1,0 +1,108 @@
+"""Start-up benchmark: whole processes, against `python -c pass` measured in the same run.
+
+    .venv/bin/python bench/startup.py [--repeat 20] [--profile]
+
+  hello   april run programs/hello.april      (parse, check, compile and run a plain program)
+  check   april check programs/table1a.april  (the front end on a robot program; nothing runs)
+  repl    april repl, fed ':quit'              (the session ready for its first input, then gone)
+  pass    python -c pass                       (the same interpreter: the floor)
+
+Each command is run once to warm the bytecode caches (PYTHONDONTWRITEBYTECODE is dropped for these
+processes), then `--repeat` times, the commands interleaved so that a change in the machine's load
+falls on all of them; the median wall time of each is printed with its ratio to `pass` (the bar:
+hello and repl at most 2x). --profile adds the modules whose import costs the most in one `hello`
+(python -X importtime).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+BAR = 2.0
+
+
+def commands() -> dict[str, tuple[list[str], str]]:
+    """name -> (argv, standard input)."""
+    script = Path(sys.executable).parent / "april"  # the installed command, beside this interpreter
+    april = [str(script)] if script.exists() else [sys.executable, "-m", "april_lang"]
+    return {
+        "pass": ([sys.executable, "-c", "pass"], ""),
+        "hello": ([*april, "run", "programs/hello.april"], ""),
+        "check": ([*april, "check", "programs/table1a.april"], ""),
+        "repl": ([*april, "repl"], ":quit\n"),
+    }
+
+
+def environment() -> dict[str, str]:
+    env = dict(os.environ)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)  # a user's machine caches bytecode
+    return env
+
+
+def run_once(argv: list[str], stdin: str, env: dict[str, str]) -> float:
+    start = time.perf_counter()
+    done = subprocess.run(argv, input=stdin, capture_output=True, text=True, cwd=ROOT, env=env)
+    elapsed = time.perf_counter() - start
+    if done.returncode != 0:
+        raise SystemExit(f"{' '.join(argv)} failed ({done.returncode}):\n{done.stderr}")
+    return elapsed
+
+
+def measure(repeat: int) -> dict[str, float]:
+    env = environment()
+    todo = commands()
+    for argv, stdin in todo.values():
+        run_once(argv, stdin, env)  # warm: bytecode written, files in the page cache
+    times: dict[str, list[float]] = {name: [] for name in todo}
+    for _ in range(repeat):
+        for name, (argv, stdin) in todo.items():
+            times[name].append(run_once(argv, stdin, env))
+    return {name: statistics.median(ts) for name, ts in times.items()}
+
+
+def import_profile(count: int = 15) -> list[tuple[int, int, str]]:
+    """The modules of one `april run hello.april` whose imports cost most: (self us, cumulative us, name)."""
+    argv = [sys.executable, "-X", "importtime", "-c", "from april_lang.cli import entry; entry()"]
+    done = subprocess.run(
+        [*argv, "run", "programs/hello.april"], capture_output=True, text=True, cwd=ROOT, env=environment()
+    )
+    rows = []
+    for line in done.stderr.splitlines():
+        if not line.startswith("import time:") or "self [us]" in line:
+            continue
+        own, total, name = (part.strip() for part in line[len("import time:") :].split("|"))
+        rows.append((int(own), int(total), name))
+    return sorted(rows, key=lambda row: -row[1])[:count]
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--repeat", type=int, default=20)
+    parser.add_argument("--profile", action="store_true", help="also the costliest imports of hello")
+    args = parser.parse_args()
+    medians = measure(args.repeat)
+    floor = medians["pass"]
+    print(f"median of {args.repeat} runs each, interleaved; python {sys.version.split()[0]}")
+    print(f"{'command':8} {'ms':>8} {'x pass':>8}")
+    for name, seconds in medians.items():
+        print(f"{name:8} {seconds * 1e3:8.1f} {seconds / floor:8.2f}")
+    worst = max(medians["hello"], medians["repl"]) / floor
+    verdict = "ok" if worst <= BAR else "over"
+    print(f"hello and repl at most {worst:.2f}x python -c pass (bar {BAR:.0f}x): {verdict}")
+    if args.profile:
+        print("\nimports of `april run hello.april` (python -X importtime), costliest first:")
+        print(f"{'cumulative ms':>14} {'self ms':>8}  module")
+        for own, total, name in import_profile():
+            print(f"{total / 1e3:14.1f} {own / 1e3:8.1f}  {name.strip()}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
