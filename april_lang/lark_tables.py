@@ -38,7 +38,7 @@ def build(grammar_text: str) -> SimpleNamespace:
 
     lark = Lark(grammar_text, parser="lalr", lexer="basic", start=list(STARTS), maybe_placeholders=True)
     lexer = lark.parser.lexer  # lark's BasicLexer
-    scanner = lexer._build_scanner()  # the terminals in the order lark tries them
+    scanner = lexer.scanner  # the terminals in the order lark tries them (built on first use)
     retype = {
         str(name): {str(t.pattern.value): str(t.name) for t in callback.scanner.terminals}
         for name, callback in lexer.callback.items()
