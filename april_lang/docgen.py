@@ -101,7 +101,10 @@ MEANINGS: dict[str, dict[str, str]] = {
         "Tool": "the tool transform relative to the flange; Null() (the flange) by default",
         "Delay": "hold still for t simulated seconds",
         "IsUnd": "whether x is Und",
-        "ForceRef": "the force compliance frame, fixed to the end effector (f relative to the flange)",
+        "ForceRef": "the force compliance frame, fixed to the end effector (f relative to the flange; "
+        "the sensor frame until called): the frame of ReadForce and of the over-force check against "
+        "ForceLimit, in every motion. A force CompMove controls in its own ref: give both the same "
+        "frame (a CompMove whose ref is not the ForceRef frame gets a warning at the call)",
         "ProxDef": "the proximity compliance frame, fixed to the end effector",
         "ForceDef": "a force/torque setpoint; any argument may be Und",
         "DistanceDef": "a distance setpoint per IR sensor; any argument may be Und",
@@ -121,7 +124,9 @@ MEANINGS: dict[str, dict[str, str]] = {
         "After": "t seconds have passed",
         "Either": "whichever of c1 and c2 comes first",
         "CompMove": "the guarded and compliant motion of the paper, guided by sensor s in the "
-        "compliance frame ref, toward target, holding setpoint, until end",
+        "compliance frame ref, toward target, holding setpoint, until end. ref (relative to the "
+        "flange) is the frame of the setpoint, the gain, the end condition and the trace's pose and "
+        "wrench while it runs; over-force is checked in the ForceRef frame (see ForceRef)",
         "Status": "why the last motion ended",
         "Tolerate": "FALSE (the default): a safety stop halts the program with a runtime error "
         "(exit status 4); TRUE: the motion ends and the program goes on and reads Status()",

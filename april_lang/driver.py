@@ -252,7 +252,7 @@ class ReplSession:
         self.compiler = Compiler(self.info, "<repl>", "")
         self.prog = self.compiler.prog
         self.prog.codes.append(empty_body())
-        self.ctx = make_context(self.out, stdin or io.StringIO(""), options)
+        self.ctx = make_context(self.out, stdin or io.StringIO(""), options, err, "<repl>")
         self.machine: Machine | None = None
         self.nprocs = 0
         self.nunits = 0  # imported user modules compiled (and their bodies run) so far

@@ -242,3 +242,82 @@ def test_a_failing_plot_is_an_error_that_leaves_nothing_behind(
     assert "shutdown failed" not in result.stderr and "Traceback" not in result.stderr
     assert list(temp.iterdir()) == []
     assert sorted(p.name for p in work.iterdir()) == ["wait.april"]
+
+
+def warnings_of(stderr: str) -> list[tuple[str, str]]:
+    """(LINE:COL, message) of each FILE:LINE:COL: warning: line."""
+    found = []
+    for line in stderr.splitlines():
+        where, sep, message = line.partition(": warning: ")
+        if sep:
+            found.append((where.split(":", 1)[1], message))
+    return found
+
+
+def test_values_in_another_unit_get_a_warning_naming_the_unit(tmp_path: Path) -> None:
+    """Speed in m/s, angles in radians, lengths in metres: a warning at the call, once per call
+    site (a loop warns once); the program goes on with the value as given."""
+    path = tmp_path / "units.april"
+    path.write_text(
+        """MODULE Units;
+  FROM InOut IMPORT WriteString, WriteLn;
+  FROM Frames IMPORT FRAME, Trans, RotZ;
+  FROM Robot IMPORT Speed, Move, Depart, Tolerate;
+  VAR f: FRAME; i: INTEGER;
+BEGIN
+  Speed(0.05);
+  FOR i := 1 TO 3 DO f := Trans(0.0, 0.0, 10.0, 0.0, 3.1416, 0.0) END;
+  f := RotZ(1.5708);
+  f := Trans(0.0, 0.0, 10.0, 0.5, 180.0, 45.0);
+  Speed(20.0);
+  Depart(0.02);
+  Tolerate(TRUE);
+  Move(Trans(0.5, -0.1, 0.9, 0.0, 180.0, 0.0));
+  WriteString("went on"); WriteLn
+END Units.
+"""
+    )
+    result = april("run", str(path))
+    assert (result.returncode, result.stdout) == (0, "went on\n"), result.stderr
+    found = warnings_of(result.stderr)
+    assert [where for where, _ in found] == ["7:3", "8:27", "9:8", "12:3", "14:3"]
+    speed, trans, rotz, depart, move = (message for _, message in found)
+    assert "0.05 mm/s" in speed and "speeds are in mm/s" in speed and "50 mm/s" in speed
+    assert trans.startswith("Trans: ry = 3.1416 degrees looks like an angle in radians")
+    assert "angles are in degrees" in trans and "180 degrees" in trans
+    assert rotz.startswith("RotZ: deg = 1.5708") and "90 degrees" in rotz
+    assert "lengths are in mm" in depart and "20 mm" in depart
+    assert move.startswith("Move: the target (0.5, -0.1, 0.9) mm") and "positions are in mm" in move
+
+
+def test_a_force_compmove_whose_ref_is_not_the_force_ref_frame_is_warned_at_the_call(
+    tmp_path: Path,
+) -> None:
+    path = tmp_path / "frames.april"
+    path.write_text(
+        """MODULE Frames2;
+  FROM Frames IMPORT FRAME, Trans, Compose;
+  FROM Robot IMPORT FORCE, Move, Tool, ForceRef, ForceDef, Und, CompMove, ForceSensor, After;
+  FROM World IMPORT Obj, PegTip;
+  VAR start: FRAME; Fd: FORCE;
+BEGIN
+  start := Compose(Obj("contour"), Trans(0.0, 10.0, 30.0, 0.0, 180.0, 0.0));
+  Tool(PegTip); Move(start);
+  Fd := ForceDef(Und, Und, 0.0, Und, Und, Und);
+  CompMove(ForceSensor, PegTip, start, Fd, After(0.1));
+  ForceRef(PegTip);
+  CompMove(ForceSensor, PegTip, start, Fd, After(0.1));
+  ForceRef(Compose(PegTip, Trans(0.0, 0.0, 0.0, 0.0, 0.0, 90.0)));
+  CompMove(ForceSensor, PegTip, start, Fd, After(0.1))
+END Frames2.
+"""
+    )
+    result = april("run", str(path))
+    assert result.returncode == 0, result.stderr
+    found = warnings_of(result.stderr)
+    assert [where for where, _ in found] == ["10:3", "14:3"]  # not line 12: ForceRef(PegTip) matches
+    no_ref, turned = (message for _, message in found)
+    assert no_ref.startswith("CompMove: ref is not the sensor frame (no ForceRef was given)")
+    assert "torques about a point 145.0 mm away" in no_ref and "turned" not in no_ref
+    assert turned.startswith("CompMove: ref is not the ForceRef frame")
+    assert "axes turned 90.0 degrees" in turned and "torques" not in turned

@@ -46,16 +46,18 @@ def write_frame(ctx: NativeContext, f) -> None:
     ctx.write(" ".join(two_decimals(v) for v in F.decompose(f)))
 
 
-def trans(_ctx: NativeContext, *values: float):
+def trans(ctx: NativeContext, *values: float):
     x, y, z = A.reals("Trans", "x y z", values[:3], "mm", A.MAX_LENGTH)
     rx, ry, rz = A.reals("Trans", "rx ry rz", values[3:], "degrees", A.MAX_ANGLE)
+    A.check_angle_units(ctx, "Trans", "rx ry rz", (rx, ry, rz))
     return F.trans(x, y, z, rx, ry, rz)
 
 
 def rot(name: str, axis: int):
-    def call(_ctx: NativeContext, deg: float):
+    def call(ctx: NativeContext, deg: float):
         angles = [0.0, 0.0, 0.0]
         angles[axis] = A.real(name, "deg", deg, "degrees", -A.MAX_ANGLE, A.MAX_ANGLE)
+        A.check_angle_units(ctx, name, "deg", (angles[axis],))
         return F.trans(0, 0, 0, *angles)
 
     return call

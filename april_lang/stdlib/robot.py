@@ -8,6 +8,10 @@ Gain, ...) are immutable, so APRIL assignment copies them.
 
 from __future__ import annotations
 
+import math
+
+import numpy as np
+
 from april_lang.runtime import values as V
 from april_lang.stdlib import args as A
 from april_lang.stdlib.native import ArgInfo, NativeContext, NativeModule, Ref
@@ -108,11 +112,43 @@ def set_corr(_ctx: NativeContext, c: Ref, row: int, s: int, v: float) -> None:
 def compmove(ctx: NativeContext, s: int, ref, target, setpoint, end) -> None:
     A.frame("CompMove", "ref", ref)
     A.frame("CompMove", "target", target)
-    robot(ctx).compmove(V.Sensor(s), ref, target, setpoint, end)
+    r = robot(ctx)
+    if V.Sensor(s) == V.Sensor.ForceSensor:
+        check_force_frames(ctx, r, ref)
+    r.compmove(V.Sensor(s), ref, target, setpoint, end)
+
+
+FRAMES_APART_MM = 0.5  # a force CompMove's ref this far from the ForceRef frame's origin ...
+FRAMES_APART_DEG = 0.5  # ... or turned this much from it measures other components (a warning)
+
+
+def check_force_frames(ctx: NativeContext, r, ref) -> None:
+    """A warning when a force CompMove's ref is not the ForceRef frame (the sensor frame before
+    any ForceRef): the motion's setpoint, K and end condition are then in one frame while the
+    over-force check against ForceLimit (and ReadForce) is in the other, where the components
+    are turned and the torques taken about another point (docs/contract.md, Frames and signs)."""
+    named = r.force_ref_mm is not None
+    force_frame = r.force_ref_mm if named else r.sensor_in_flange_mm
+    apart = np.linalg.inv(force_frame) @ np.asarray(ref, dtype=float)
+    offset = float(np.linalg.norm(apart[:3, 3]))
+    cos_turn = (float(np.trace(apart[:3, :3])) - 1.0) / 2.0
+    turn = math.degrees(math.acos(max(-1.0, min(1.0, cos_turn))))
+    if offset < FRAMES_APART_MM and turn < FRAMES_APART_DEG:
+        return
+    which = "the ForceRef frame" if named else "the sensor frame (no ForceRef was given)"
+    how = [f"torques about a point {offset:.1f} mm away"] if offset >= FRAMES_APART_MM else []
+    how += [f"axes turned {turn:.1f} degrees"] if turn >= FRAMES_APART_DEG else []
+    A.warn(
+        ctx,
+        f"CompMove: ref is not {which}: the setpoint and end condition are in ref, ForceLimit and "
+        f"ReadForce in the ForceRef frame, with {' and '.join(how)}; call ForceRef with the same "
+        "frame as ref unless that is meant",
+    )
 
 
 def speed(ctx: NativeContext, v: float) -> None:
     v = A.positive("Speed", "v", v, "mm/s", A.MAX_SPEED)
+    A.check_speed_unit(ctx, "Speed", v)
     robot(ctx).speed(v)
 
 
@@ -128,6 +164,8 @@ def move(name: str):
 
     def call(ctx: NativeContext, f) -> None:
         A.frame(name, "f", f)
+        if name in ("Move", "MoveS"):
+            A.check_target_unit(ctx, name, f)
         getattr(robot(ctx), methods[name])(f)
 
     return call
@@ -135,17 +173,21 @@ def move(name: str):
 
 def movej(ctx: NativeContext, *q: float) -> None:
     q = A.reals("MoveJ", "q1 q2 q3 q4 q5 q6", q, "degrees", A.MAX_ANGLE)
+    A.check_angle_units(ctx, "MoveJ", "q1 q2 q3 q4 q5 q6", q)
     robot(ctx).movej(*q)
 
 
 def appro(ctx: NativeContext, f, d: float) -> None:
     A.frame("Appro", "f", f)
     d = A.real("Appro", "d", d, "mm", -A.MAX_LENGTH, A.MAX_LENGTH)
+    A.check_target_unit(ctx, "Appro", f)
+    A.check_length_unit(ctx, "Appro", "d", d)
     robot(ctx).appro(f, d)
 
 
 def depart(ctx: NativeContext, d: float) -> None:
     d = A.real("Depart", "d", d, "mm", -A.MAX_LENGTH, A.MAX_LENGTH)
+    A.check_length_unit(ctx, "Depart", "d", d)
     robot(ctx).depart(d)
 
 
