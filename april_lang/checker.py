@@ -10,6 +10,7 @@ with everything, so one mistake reports once.
 
 from __future__ import annotations
 
+import math
 import os
 from dataclasses import dataclass, field
 from typing import Any
@@ -129,6 +130,7 @@ class Checker:
             natives = registry()
         self.natives = natives
         self.errors: list[Diagnostic] = []
+        self.warnings: list[Diagnostic] = []  # never stop a compile; the CLI prints them
         self.universe = universe()
         self.modules: dict[str, ModuleSym] = {}
         self.info: ModuleInfo | None = None
@@ -159,6 +161,26 @@ class Checker:
         if any(d.pos == pos and d.message == message and d.file == self.file for d in self.errors):
             return
         self.errors.append(Diagnostic(pos, message, self.file, self.source))
+
+    def warning(self, pos: A.Pos, message: str) -> None:
+        if any(d.pos == pos and d.message == message and d.file == self.file for d in self.warnings):
+            return
+        self.warnings.append(Diagnostic(pos, message, self.file, self.source))
+
+    def und_comparison(self, e: A.Binary) -> None:
+        """A comparison with Und (a NaN constant) has a fixed result: warn, pointing at IsUnd."""
+        for side, other in ((e.right, e.left), (e.left, e.right)):
+            value = side.const_value
+            if isinstance(value, float) and math.isnan(value) and other.const_value is None:
+                what = describe_expr(other)
+                what = what if what != "expression" else "x"
+                always, use = ("TRUE", f"NOT IsUnd({what})") if e.op == "#" else ("FALSE", f"IsUnd({what})")
+                self.warning(
+                    e.pos,
+                    f"{what} {e.op} Und is always {always} (Und equals no value, not even Und): "
+                    f"use {use} (FROM Robot IMPORT IsUnd)",
+                )
+                return
 
     # ------------------------------------------------------------ modules
 
@@ -1245,6 +1267,8 @@ class Checker:
         self.coerce(e.left, common)
         self.coerce(e.right, common)
         e.operand_type = common  # the type both operands are computed in
+        if op in ("=", "#", "<", "<=", ">", ">="):
+            self.und_comparison(e)
         result = self.binary_result(e, op, common)
         if result is ERROR:
             return ERROR

@@ -21,6 +21,7 @@ from april_lang.errors import (
     EXIT_USAGE,
     AprilRuntimeError,
     CompileErrors,
+    Diagnostic,
     format_compile_error,
     format_runtime_error,
 )
@@ -279,7 +280,7 @@ def report_compile_errors(path: str, source: str, e: CompileErrors, err: TextIO)
 
 
 def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO, stdin: TextIO) -> int:
-    from april_lang.driver import Output, RunOptions, compile_source, make_context
+    from april_lang.driver import Output, RunOptions, compile_source, make_context, write_warnings
     from april_lang.vm import InternalError, Machine
 
     check_cell_options(args)
@@ -292,10 +293,13 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO, stdin: TextIO) -
     if args.plot and importlib.util.find_spec("matplotlib") is None:
         raise UsageError("--plot needs matplotlib, which is not installed: pip install 'april-lang[plot]'")
     source = read_source(args.file)
+    warnings: list[Diagnostic] = []
     try:
-        prog = compile_source(source, args.file, includes=args.includes)
+        prog = compile_source(source, args.file, includes=args.includes, warnings=warnings)
     except CompileErrors as e:
+        write_warnings(err, args.file, source, warnings)
         return report_compile_errors(args.file, source, e, err)
+    write_warnings(err, args.file, source, warnings)
     options = RunOptions(
         args.trace, args.plot, args.snapshot, args.gui, args.period, args.seed, args.max_steps, args.cell,
         replay=args.replay, program=args.file,
@@ -419,13 +423,16 @@ def finish_robot(ctx: object, err: TextIO) -> bool:
 
 
 def cmd_check(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
-    from april_lang.driver import check_source
+    from april_lang.driver import check_source, write_warnings
 
     source = read_source(args.file)
+    warnings: list[Diagnostic] = []
     try:
-        check_source(source, args.file, includes=args.includes)
+        check_source(source, args.file, includes=args.includes, warnings=warnings)
     except CompileErrors as e:
+        write_warnings(err, args.file, source, warnings)
         return report_compile_errors(args.file, source, e, err)
+    write_warnings(err, args.file, source, warnings)
     return EXIT_OK
 
 

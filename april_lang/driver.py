@@ -21,7 +21,9 @@ from april_lang.errors import (
     EXIT_OK,
     AprilRuntimeError,
     CompileErrors,
+    Diagnostic,
     format_compile_error,
+    format_compile_warning,
     format_runtime_error,
 )
 from april_lang.loader import ModuleLoader, search_folders
@@ -61,11 +63,18 @@ def compile_source(
     filename: str = "<input>",
     natives: dict[str, NativeModule] | None = None,
     includes: list[str] | None = None,
+    warnings: list[Diagnostic] | None = None,
 ) -> Program:
     """The program and every user module it imports, compiled into one Program: each module
-    is read, checked and compiled once, its body set to run before its importers' bodies."""
+    is read, checked and compiled once, its body set to run before its importers' bodies.
+    The checker's warnings are appended to ``warnings`` (when given), errors or not."""
     tree = parse(source, filename)
-    info = Checker(natives, module_loader(filename, includes)).check_module(tree)
+    checker = Checker(natives, module_loader(filename, includes))
+    try:
+        info = checker.check_module(tree)
+    finally:
+        if warnings is not None:
+            warnings.extend(checker.warnings)
     return compile_program(tree, info, filename, source)
 
 
@@ -74,10 +83,19 @@ def check_source(
     filename: str = "<input>",
     natives: dict[str, NativeModule] | None = None,
     includes: list[str] | None = None,
+    warnings: list[Diagnostic] | None = None,
 ) -> None:
     """`april check`: a program (and the modules it imports), a definition module (Name.def), or an
-    implementation module (against its definition)."""
+    implementation module (against its definition). Warnings as for compile_source."""
     checker = Checker(natives, module_loader(filename, includes))
+    try:
+        check_with(checker, source, filename)
+    finally:
+        if warnings is not None:
+            warnings.extend(checker.warnings)
+
+
+def check_with(checker: Checker, source: str, filename: str) -> None:
     if filename.endswith(".def"):
         from april_lang.parser import parse_definition
 
@@ -199,12 +217,15 @@ def run_source(
 ) -> RunResult:
     """Compile and run in-process, capturing output; the exit status is what `april run` would give."""
     out_stream, err = io.StringIO(), io.StringIO()
+    warnings: list[Diagnostic] = []
     try:
-        prog = compile_source(source, filename, natives, includes)
+        prog = compile_source(source, filename, natives, includes, warnings)
     except CompileErrors as e:
+        write_warnings(err, filename, source, warnings)
         for d in e.diagnostics:
             err.write(format_compile_error(filename, source, d))
         return RunResult(EXIT_COMPILE, "", err.getvalue(), e)
+    write_warnings(err, filename, source, warnings)
     out = Output(out_stream)
     ctx = make_context(out, io.StringIO(stdin), options, err, filename)
     status = EXIT_OK
@@ -224,6 +245,12 @@ def run_source(
     finally:
         out.flush()
     return RunResult(status, out_stream.getvalue(), err.getvalue(), error)
+
+
+def write_warnings(err: TextIO, filename: str, source: str, warnings: list[Diagnostic]) -> None:
+    """The checker's warnings as FILE:LINE:COL: warning: MESSAGE with the excerpt, in source order."""
+    for d in sorted(warnings, key=lambda d: (d.file is None, d.pos.line, d.pos.col)):
+        err.write(format_compile_warning(filename, source, d))
 
 
 class ReplSession:
@@ -285,6 +312,9 @@ class ReplSession:
         chk.declarations([i for i in items if isinstance(i, A.Decl)])
         chk.statements(stmts)
         chk.reveal_all()
+        warnings, chk.warnings = chk.warnings, []
+        self.out.flush()
+        write_warnings(self.err, filename, text, warnings)
         if chk.errors:
             return self.report(filename, text, CompileErrors(chk.errors))
         self.prog.modules.update(self.info.natives)

@@ -103,6 +103,15 @@ def format_compile_error(filename: str, source: str, diag: Diagnostic) -> str:
     )
 
 
+def format_compile_warning(filename: str, source: str, diag: Diagnostic) -> str:
+    """A checker's warning: FILE:LINE:COL: warning: MESSAGE and the excerpt; it changes no exit status."""
+    if diag.file is not None:
+        filename, source = diag.file, diag.source or ""
+    return f"{filename}:{diag.pos.line}:{diag.pos.col}: warning: {diag.message}\n" + source_excerpt(
+        source, diag.pos
+    )
+
+
 def format_runtime_error(filename: str, source: str, err: AprilRuntimeError) -> str:
     main_file = filename
     if err.file is not None:

@@ -321,3 +321,50 @@ END Frames2.
     assert "torques about a point 145.0 mm away" in no_ref and "turned" not in no_ref
     assert turned.startswith("CompMove: ref is not the ForceRef frame")
     assert "axes turned 90.0 degrees" in turned and "torques" not in turned
+
+
+UND_COMPARED = """MODULE U;
+  FROM InOut IMPORT WriteString, WriteLn;
+  FROM Robot IMPORT Und, IsUnd;
+  VAR x: REAL;
+BEGIN
+  x := Und;
+  IF x = Und THEN WriteString("never") END;
+  IF x # Und THEN WriteString("always") END;
+  IF IsUnd(x) THEN WriteString(" und") END;
+  WriteLn
+END U.
+"""
+
+
+@pytest.mark.parametrize("command", ["check", "run"])
+def test_comparing_with_und_is_a_compile_time_warning_pointing_at_isund(command: str, tmp_path: Path) -> None:
+    """x = Und is always FALSE (Und is NaN): a warning with its position and excerpt, the
+    exit status unchanged, the program run as written."""
+    path = tmp_path / "und.april"
+    path.write_text(UND_COMPARED)
+    result = april(command, str(path))
+    assert result.returncode == 0, result.stderr
+    assert result.stdout == ("always und\n" if command == "run" else "")
+    lines = result.stderr.splitlines()
+    assert lines == [
+        f"{path}:7:6: warning: x = Und is always FALSE (Und equals no value, not even Und): "
+        "use IsUnd(x) (FROM Robot IMPORT IsUnd)",
+        '    IF x = Und THEN WriteString("never") END;',
+        "       ^",
+        f"{path}:8:6: warning: x # Und is always TRUE (Und equals no value, not even Und): "
+        "use NOT IsUnd(x) (FROM Robot IMPORT IsUnd)",
+        '    IF x # Und THEN WriteString("always") END;',
+        "       ^",
+    ]
+
+
+def test_a_warning_does_not_hide_the_errors(tmp_path: Path) -> None:
+    path = tmp_path / "both.april"
+    path.write_text(
+        "MODULE B;\nFROM Robot IMPORT Und;\nVAR x: REAL;\nBEGIN\n  IF x = Und THEN y := 1 END\nEND B.\n"
+    )
+    result = april("check", str(path))
+    assert result.returncode == 1
+    kinds = [line.split(": ")[1] for line in result.stderr.splitlines() if line.startswith(str(path))]
+    assert kinds == ["warning", "error"]
