@@ -261,7 +261,9 @@ class _SyntaxErrors:
             self.first_at_end = True
         elif self._is_echo(end):
             return
-        self.at_end = Diagnostic(self.position(end), _describe_end(error.expected))
+        parser = getattr(error, "parser", None)
+        values = parser.parser_state.value_stack if parser is not None else []
+        self.at_end = Diagnostic(self.position(end), _describe_end(error.expected, values))
         self.diagnostics.append(self.at_end)
 
     def _is_echo(self, offset: int) -> bool:
@@ -288,7 +290,8 @@ class _SyntaxErrors:
                 continue
             for insertion in _insertions(missing):
                 if _accepts(state, state.state_stack, [*insertion, token.type]):
-                    return f"missing {_spelling(missing)}", insertion
+                    opened = _open_construct(state.value_stack) if missing == "END" else ""
+                    return f"missing {_spelling(missing)}{opened}", insertion
         if "ASSIGN" in expected and "LPAR" in expected:
             return f"expected ':=' or '(' after a designator, found {shown}", None
         if expected == {"$END"}:
@@ -480,12 +483,32 @@ def _reserved_words() -> frozenset[str]:
     return frozenset(name for name, text in patterns.items() if name.isalpha() and text == name)
 
 
-def _describe_end(expected: set[str]) -> str:
+def _describe_end(expected: set[str], values: list) -> str:
     if "END" in expected:
-        return "missing 'END'"
+        return f"missing 'END'{_open_construct(values)}"
     if "DOT" in expected:
         return "missing '.' after the module's END name"
     return "unexpected end of input"
+
+
+# The constructs an END closes, as their first token on the parser's value stack.
+END_OPENERS = {"IF", "WHILE", "FOR", "CASE", "WITH", "LOOP", "RECORD", "MODULE"}
+
+
+def _open_construct(values: list) -> str:
+    """' for the WHILE opened at line 12': the innermost construct still open on the parser's
+    value stack (a finished one is reduced to its node there), which the missing END would close."""
+    for i in range(len(values) - 1, -1, -1):
+        value = values[i]
+        if isinstance(value, ast.ProcHeading):
+            return f" for PROCEDURE {value.name.name} opened at line {value.name.pos.line}"
+        if isinstance(value, Token) and value.type in END_OPENERS:
+            if value.type == "MODULE":
+                name = values[i + 1] if i + 1 < len(values) else None
+                named = f" {name.name}" if isinstance(name, ast.Ident) else ""
+                return f" for MODULE{named} opened at line {value.line}"
+            return f" for the {value.type} opened at line {value.line}"
+    return ""
 
 
 def _illegal_character(char: str) -> str:

@@ -368,3 +368,35 @@ def test_a_warning_does_not_hide_the_errors(tmp_path: Path) -> None:
     assert result.returncode == 1
     kinds = [line.split(": ")[1] for line in result.stderr.splitlines() if line.startswith(str(path))]
     assert kinds == ["warning", "error"]
+
+
+@pytest.mark.parametrize(
+    ("source", "where", "message"),
+    [
+        (  # the END on line 10 is the module's (it names M): the IF of line 7 has none
+            "MODULE M;\nVAR i: INTEGER;\nBEGIN\n  i := 0;\n  WHILE i < 3 DO\n    i := i + 1;\n"
+            "    IF i = 2 THEN\n      i := 5\n    END;\n\nEND M.\n",
+            "11:5",
+            "missing 'END' for the WHILE opened at line 5",
+        ),
+        (
+            "MODULE M;\nPROCEDURE P;\nVAR i: INTEGER;\nBEGIN\n  FOR i := 1 TO 3 DO\n\nEND P;\n"
+            "BEGIN\nEND M.\n",
+            "7:5",
+            "missing 'END' for the FOR opened at line 5",
+        ),
+        (
+            "MODULE M;\nPROCEDURE P;\nBEGIN\n\nBEGIN\nEND M.\n",
+            "5:1",
+            "missing 'END' for PROCEDURE P opened at line 2",
+        ),
+    ],
+)
+def test_a_missing_end_names_the_construct_left_open_and_its_line(
+    source: str, where: str, message: str, tmp_path: Path
+) -> None:
+    path = tmp_path / "open.april"
+    path.write_text(source)
+    result = april("check", str(path))
+    assert result.returncode == 1
+    assert result.stderr.splitlines()[0] == f"{path}:{where}: error: {message}"
