@@ -400,3 +400,56 @@ def test_a_missing_end_names_the_construct_left_open_and_its_line(
     result = april("check", str(path))
     assert result.returncode == 1
     assert result.stderr.splitlines()[0] == f"{path}:{where}: error: {message}"
+
+
+PRESS = """MODULE Press;
+  FROM InOut IMPORT WriteString, WriteLn;
+  FROM Frames IMPORT Trans, Compose;
+  FROM Robot IMPORT FORCE, AXIS, Move, Tool, ForceRef, ForceDef, Und, CompMove, ForceSensor,
+    ForceAbove, Here, Tolerate, Status, WriteStatus, Either, After;
+  FROM World IMPORT Obj, PegTip;
+  VAR Fd: FORCE;
+BEGIN
+  Tool(PegTip); ForceRef(PegTip); Tolerate(TOLERATE);
+  Move(Compose(Obj("contour"), Trans(0.0, 10.0, 3.0, 0.0, 180.0, 0.0)));
+  Fd := ForceDef(Und, Und, 4.0, Und, Und, Und);
+  CompMove(ForceSensor, PegTip, Here(), Fd, END_CONDITION);
+  WriteStatus(Status()); WriteLn
+END Press.
+"""
+
+
+def press(tmp_path: Path, tolerate: str, end: str) -> subprocess.CompletedProcess[str]:
+    path = tmp_path / "press.april"
+    path.write_text(PRESS.replace("TOLERATE", tolerate).replace("END_CONDITION", end))
+    return april("run", str(path), "--trace", str(tmp_path / "press.csv"))
+
+
+def test_a_compmove_whose_end_condition_cannot_come_ends_stalled(tmp_path: Path) -> None:
+    """Pressing with 4 N until 30 N: no progress for 5 s of simulated time stops the arm with
+    STATUS Stalled, a message saying what was awaited and where it stands, exit status 4."""
+    result = press(tmp_path, "FALSE", "ForceAbove(Z, 30.0)")
+    assert result.returncode == 4, result.stderr
+    assert result.stdout == ""
+    first = result.stderr.splitlines()[0]
+    assert first.startswith(
+        f"{tmp_path / 'press.april'}:12:3: runtime error: Stalled: CompMove made no progress"
+    )
+    assert "ForceAbove(Z, 30) with |fz| staying near 4." in first and "5 s" in first
+    rows = (tmp_path / "press.csv").read_text().splitlines()
+    header = rows[0].split(",")
+    last = dict(zip(header, rows[-1].split(","), strict=True))
+    assert last["status"] == "Stalled" and last["stop"].startswith("Stalled: CompMove made no progress")
+    compmove = [dict(zip(header, r.split(","), strict=True)) for r in rows[1:] if ",CompMove," in r]
+    duration = float(compmove[-1]["t"]) - float(compmove[0]["t"])
+    assert 5.0 <= duration <= 12.0  # the approach and landing, then 5 s without progress
+
+
+def test_a_tolerated_stall_goes_on_and_status_names_it(tmp_path: Path) -> None:
+    result = press(tmp_path, "TRUE", "ForceAbove(Z, 30.0)")
+    assert (result.returncode, result.stdout) == (0, "Stalled\n"), result.stderr
+
+
+def test_an_end_condition_with_after_never_stalls(tmp_path: Path) -> None:
+    result = press(tmp_path, "FALSE", "Either(ForceAbove(Z, 30.0), After(7.0))")
+    assert (result.returncode, result.stdout) == (0, "EndTime\n"), result.stderr

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from april_lang.runtime import damping, frames, stability
+from april_lang.runtime import damping, frames, stability, stall
 from april_lang.runtime.approach import LineCap
 from april_lang.runtime.force_loop import ForceLoop
 from april_lang.runtime.values import (
@@ -123,6 +123,7 @@ class CompMove:
         self.target_rows = np.hstack([target[:3, :3] @ ref[:3, :3].T, target[:3, 3:]]).tolist()
         self.ref_inverse_rows = frames.inverse(ref)[:3].tolist()
         self.end = end
+        self.stall = stall.watch(end)  # None: the end condition ends by itself (After)
         self.setpoint = setpoint.array()
         self.force: ForceLoop | None = None
         if sensor == Sensor.ForceSensor:
@@ -233,6 +234,10 @@ class CompMove:
                 backend.hold()
                 robot.q_set = q.copy()
                 return ended
+            if self.stall is not None:  # an end condition that cannot come (stall.py)
+                stalled = self.stall.period(self.elapsed, rows, error, fc, ir)
+                if stalled is not None:
+                    return robot.safety_stop(Status.Stalled, stalled)
             if self.force is not None:
                 feedforward = self.force.observe(fc, rows, nominal)
                 correction = self.force.correction(fc)

@@ -37,6 +37,7 @@ class Status(IntEnum):
     OutOfReach = 7
     JointLimit = 8
     Unstable = 9  # an extension: the stability guard stopped a force motion (guard.py)
+    Stalled = 10  # an extension: a CompMove made no progress toward its end condition (stall.py)
 
 
 SAFETY_STATUSES = (
@@ -45,6 +46,7 @@ SAFETY_STATUSES = (
     Status.OutOfReach,
     Status.JointLimit,
     Status.Unstable,
+    Status.Stalled,
 )
 
 
