@@ -140,13 +140,19 @@ class PendingInput:
         self.repeats = 0
         self.after_procedure = False  # the last token was PROCEDURE
         self.parse_at = 1  # the line count at which the parser looks regardless
+        # the work done, for tests: tokens scanned, parses run and the characters they read
+        self.scanned = self.parses = self.parsed = 0
 
     def __bool__(self) -> bool:
         return bool(self.lines)
 
     def add(self, line: str) -> None:
+        """A line (or, from the line editor, the text typed since the last look; a token never
+        spans a line break, and a comment that does is counted by its depth)."""
         self.lines.append(line)
-        for token in self.TOKENS.findall(line):
+        tokens = self.TOKENS.findall(line)
+        self.scanned += len(tokens)
+        for token in tokens:
             self.count(token)
 
     def count(self, token: str) -> None:
@@ -178,7 +184,30 @@ class PendingInput:
         if unfinished and len(self.lines) < self.parse_at:
             return False
         self.parse_at = 2 * len(self.lines)
-        return is_complete(self.text())
+        text = self.text()
+        self.parses += 1
+        self.parsed += len(text)
+        return is_complete(text)
+
+
+class EditedInput:
+    """Whether the line editor's buffer is complete, at each Enter, without parsing it whole each
+    time (april_lang/repl_prompt.py): the account of PendingInput is kept from one Enter to the
+    next and fed only the text added since, when the buffer still begins with what it was then
+    (lines typed at its end, the usual case); after an edit further up it is made again from the
+    whole buffer."""
+
+    def __init__(self) -> None:
+        self.seen = ""
+        self.pending = PendingInput()
+
+    def complete(self, text: str) -> bool:
+        if not text.startswith(self.seen):
+            self.seen, self.pending = "", PendingInput()
+        added, self.seen = text[len(self.seen) :], text
+        if added:
+            self.pending.add(added)
+        return self.pending.complete()
 
 
 def is_complete(text: str) -> bool:

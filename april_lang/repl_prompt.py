@@ -118,16 +118,17 @@ class PromptReader:
 
 
 def enter_bindings() -> KeyBindings:
-    from april_lang.repl import is_complete
+    from april_lang.repl import EditedInput
 
     bindings = KeyBindings()
+    edited = EditedInput()  # the buffer's account from one Enter to the next: no parse per line
 
     @bindings.add("enter")
     def _enter(event: KeyPressEvent) -> None:
         buffer = event.current_buffer
         buffer.complete_state = None  # a name picked from the menu is in the text already
         text = buffer.text
-        if not text.strip() or text.lstrip().startswith(":") or is_complete(text + "\n"):
+        if not text.strip() or text.lstrip().startswith(":") or edited.complete(text + "\n"):
             buffer.validate_and_handle()
         else:
             buffer.newline(copy_margin=True)

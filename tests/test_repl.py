@@ -14,7 +14,7 @@ from pathlib import Path
 
 import pytest
 
-from april_lang.repl import is_complete
+from april_lang.repl import EditedInput, PendingInput, is_complete
 
 ROOT = Path(__file__).resolve().parent.parent
 IMPORTS = (
@@ -49,6 +49,45 @@ def test_an_input_is_complete_when_it_parses() -> None:
     assert not is_complete("(* a comment that goes on\n")
     assert is_complete("IF x > 1 THEN y := 2 END;\n")
     assert is_complete("x := := 1;\n")  # an error more lines cannot mend: report it now
+
+
+def long_procedure(lines: int) -> list[str]:
+    body = [f"  n := n + {i};\n" for i in range(lines)]
+    return ["PROCEDURE P;\n", "VAR n: INTEGER;\n", "BEGIN\n", "  n := 0;\n", *body, "END P;\n"]
+
+
+@pytest.mark.parametrize("lines", [100, 1500])
+def test_the_completeness_check_is_linear_in_the_input(lines: int) -> None:
+    """Typing an N-line procedure asks "complete?" at every line: each line is scanned once and
+    the parser runs O(log N) times on at most about 3x the input in all (a parse per line would
+    read N²/2 lines). Work counts, not timings (bench/ measures time)."""
+    typed = long_procedure(lines)
+    pending, answers = PendingInput(), []
+    for line in typed:
+        pending.add(line)
+        answers.append(pending.complete())
+    text = "".join(typed)
+    assert answers == [False] * (len(typed) - 1) + [True]
+    assert pending.scanned == len(PendingInput.TOKENS.findall(text))  # every token once
+    assert pending.parses <= len(typed).bit_length() + 1
+    assert pending.parsed <= 3 * len(text)
+
+
+def test_the_line_editor_keeps_its_account_from_one_enter_to_the_next() -> None:
+    """The Enter key of the line editor sees the whole buffer each time: the text added since the
+    last Enter is scanned, not the buffer; an edit further up makes the account again."""
+    typed = long_procedure(1500)
+    edited, buffer, answers = EditedInput(), "", []
+    for line in typed:
+        buffer += line
+        answers.append(edited.complete(buffer))
+    assert answers == [False] * (len(typed) - 1) + [True]
+    assert edited.pending.scanned == len(PendingInput.TOKENS.findall(buffer))
+    assert edited.pending.parsed <= 3 * len(buffer)
+    # an edit above the end: the account is made again from the whole buffer, and is right
+    changed = buffer.replace("PROCEDURE P;", "PROCEDURE Q;").replace("END P;", "END Q;")
+    assert edited.complete(changed) and edited.pending.scanned == len(PendingInput.TOKENS.findall(changed))
+    assert not edited.complete("IF x > 1 THEN\n") and edited.complete("IF x > 1 THEN\ny := 1 END;\n")
 
 
 # ---------------------------------------------------------------- a scripted session (a pipe)
