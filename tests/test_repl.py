@@ -356,3 +356,21 @@ def test_quit_ends_with_status_0_and_keeps_the_history(terminal: Terminal) -> No
     assert terminal.wait() == 0
     history = (terminal.home / ".april_history").read_text()  # type: ignore[attr-defined]
     assert "WriteString('ok'); WriteLn;" in history
+
+
+def test_warnings_reach_the_session_with_their_position(tmp_path: Path) -> None:
+    """The checker's warnings (x = Und) and the library's (a speed that looks like m/s) are
+    shown as <repl>:LINE:COL: warning: ..., and the input runs all the same."""
+    script = (
+        "FROM InOut IMPORT WriteString, WriteLn;\n"
+        "FROM Robot IMPORT Und, Speed;\n"
+        "VAR x: REAL;\n"
+        "x := 1.0; IF x # Und THEN WriteString('ran'); WriteLn END;\n"
+        "Speed(0.05);\n"
+    )
+    run = repl_pipe(script, tmp_path)
+    assert (run.returncode, run.stdout) == (0, "ran\n"), run.stderr
+    warnings = [line for line in run.stderr.splitlines() if ": warning: " in line]
+    assert warnings[0].startswith("<repl>:1:14: warning: x # Und is always TRUE")
+    assert warnings[1].startswith("<repl>:1:1: warning: Speed: 0.05 mm/s is very slow and looks like m/s")
+    assert len(warnings) == 2
