@@ -307,12 +307,22 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO, stdin: TextIO) -
     options.params = parse_params(args.params)
     if args.gui:
         out = stdout_apart_from_pybullet(out)
+    live = live_status_line(err)  # on a terminal: the line, and both streams clearing it first
+    if live is not None:
+        out, err = live.wrap(out), live.wrap(err)
     output = Output(out)
     ctx = make_context(output, stdin, options, err, args.file)
     status = EXIT_OK
     previous = catch_termination()
     try:
-        Machine(prog, ctx).run(output.flush)
+        if live is not None:
+            live.line.robot_of = lambda: ctx.robot_instance
+            live.line.start()
+        try:
+            Machine(prog, ctx).run(output.flush)
+        finally:
+            if live is not None:
+                live.line.stop()
     except InternalError as e:
         output.flush()
         err.write(format_runtime_error(args.file, source, e.error))
@@ -328,6 +338,36 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO, stdin: TextIO) -
     if not written and status == EXIT_OK:
         status = EXIT_RUNTIME  # the program ran, but an output file it was asked for is lost
     return status
+
+
+class LiveStatus:
+    """The live status line of a run on a terminal (april_lang/status_line.py) and the wrapping
+    of the streams that share its terminal."""
+
+    def __init__(self, err: TextIO):
+        from april_lang.status_line import StatusLine
+
+        self.terminal = err
+        self.line = StatusLine(err, lambda: None)
+
+    def wrap(self, stream: TextIO) -> TextIO:
+        from april_lang.status_line import Cleared
+
+        same_terminal = stream is self.terminal or _isatty(stream)
+        return Cleared(stream, self.line) if same_terminal else stream  # type: ignore[return-value]
+
+
+def live_status_line(err: TextIO) -> LiveStatus | None:
+    from april_lang.status_line import wanted
+
+    return LiveStatus(err) if wanted(err) else None
+
+
+def _isatty(stream: TextIO) -> bool:
+    try:
+        return stream.isatty()
+    except (AttributeError, ValueError):
+        return False
 
 
 def parse_params(items: list[str]) -> dict[str, float]:

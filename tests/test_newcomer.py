@@ -453,3 +453,78 @@ def test_a_tolerated_stall_goes_on_and_status_names_it(tmp_path: Path) -> None:
 def test_an_end_condition_with_after_never_stalls(tmp_path: Path) -> None:
     result = press(tmp_path, "FALSE", "Either(ForceAbove(Z, 30.0), After(7.0))")
     assert (result.returncode, result.stdout) == (0, "EndTime\n"), result.stderr
+
+
+LONG_DELAY = """MODULE Live;
+  FROM InOut IMPORT WriteString, WriteLn;
+  FROM Robot IMPORT Delay;
+BEGIN
+  WriteString("before"); WriteLn;
+  Delay(600.0);
+  WriteString("never"); WriteLn
+END Live.
+"""
+CLEAR = b"\r\x1b[K"
+
+
+def test_a_long_run_shows_a_live_status_line_on_a_terminal(tmp_path: Path) -> None:
+    """Standard error a terminal (a pty), standard output a pipe: the line (motion, source line,
+    simulated time, real-time factor, force) is redrawn on the terminal, each time from the start
+    of the line; the message that ends the run (SIGTERM, handled as Ctrl-C) comes after the line
+    was cleared; standard output holds only the program's output."""
+    import fcntl
+    import pty
+    import select
+    import signal
+    import struct
+    import termios
+
+    path = tmp_path / "live.april"
+    path.write_text(LONG_DELAY)
+    master, slave = pty.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 24, 100, 0, 0))  # 100 columns
+    env = {k: v for k, v in os.environ.items() if k != "APRIL_NO_STATUS"}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "april_lang", "run", str(path)],
+        stdout=subprocess.PIPE, stderr=slave, stdin=subprocess.DEVNULL, env={**env, "TERM": "xterm"},
+    )  # fmt: skip
+    os.close(slave)
+    seen, signalled = b"", False
+    try:
+        while True:
+            ready, _, _ = select.select([master], [], [], 120)
+            assert ready, f"no output from the run; so far: {seen!r}"
+            try:
+                chunk = os.read(master, 4096)
+            except OSError:  # the run ended: the pty's other side is closed
+                break
+            if not chunk:
+                break
+            seen += chunk
+            if not signalled and seen.count(b"real time") >= 2:
+                proc.send_signal(signal.SIGTERM)
+                signalled = True
+    finally:
+        os.close(master)
+        proc.wait(timeout=120)
+    stdout = proc.stdout.read().decode() if proc.stdout else ""
+    assert signalled, seen
+    assert stdout == "before\n"
+    draws = [part for part in seen.split(CLEAR) if b"real time" in part]
+    assert len(draws) >= 2
+    for draw in draws:
+        text = draw.decode()
+        assert text.startswith("Delay  line 6  t ") and " s  " in text and text.endswith(" N"), text
+        assert "\n" not in text
+    last_draw = seen.rindex(draws[-1])
+    after = seen[last_draw + len(draws[-1]) :]
+    assert after.startswith(CLEAR), after  # cleared before the run's last message
+    assert b"runtime error" in after or b"terminated" in after or b"interrupted" in after, after
+    assert b"real time" not in after
+
+
+def test_no_status_line_when_standard_error_is_not_a_terminal(tmp_path: Path) -> None:
+    path = tmp_path / "short.april"
+    path.write_text(LONG_DELAY.replace("600.0", "3.0"))
+    result = april("run", str(path))
+    assert (result.returncode, result.stdout, result.stderr) == (0, "before\nnever\n", "")
