@@ -528,3 +528,16 @@ def test_no_status_line_when_standard_error_is_not_a_terminal(tmp_path: Path) ->
     path.write_text(LONG_DELAY.replace("600.0", "3.0"))
     result = april("run", str(path))
     assert (result.returncode, result.stdout, result.stderr) == (0, "before\nnever\n", "")
+
+
+def test_the_language_server_shows_the_checkers_warnings_as_warnings(tmp_path: Path) -> None:
+    """An editor sees x = Und underlined as a warning (severity 2), not as an error."""
+    from april_lang.completion import analyze
+    from april_lang.lsp.features import diagnostics
+
+    found = diagnostics(analyze(UND_COMPARED, str(tmp_path / "und.april")))
+    assert [(d.range.start.line, d.range.start.character, int(d.severity or 0)) for d in found] == [
+        (6, 5, 2),
+        (7, 5, 2),
+    ]
+    assert found[0].message.startswith("x = Und is always FALSE")

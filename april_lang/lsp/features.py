@@ -81,6 +81,10 @@ def diagnostics(analysis: Analysis) -> list[L.Diagnostic]:
             where = import_position(analysis, Path(d.file).stem)
             d = Diagnostic(where, f"{d.file}:{d.pos.line}:{d.pos.col}: {d.message}")
         found.append(to_diagnostic(lines, d))
+    warnings = analysis.checker.warnings if analysis.checker is not None else []
+    for d in warnings:  # the checker's warnings (x = Und) in this document, as warnings
+        if d.file is None or os.path.abspath(d.file) == here:
+            found.append(to_diagnostic(lines, d, L.DiagnosticSeverity.Warning))
     return found
 
 
@@ -93,10 +97,10 @@ def import_position(analysis: Analysis, module: str) -> A.Pos:
     return A.Pos(1, 1)
 
 
-def to_diagnostic(lines: list[str], d: Diagnostic) -> L.Diagnostic:
-    return L.Diagnostic(
-        range=word_range(lines, d.pos), message=d.message, severity=L.DiagnosticSeverity.Error, source="april"
-    )
+def to_diagnostic(
+    lines: list[str], d: Diagnostic, severity: L.DiagnosticSeverity = L.DiagnosticSeverity.Error
+) -> L.Diagnostic:
+    return L.Diagnostic(range=word_range(lines, d.pos), message=d.message, severity=severity, source="april")
 
 
 # ---------------------------------------------------------------- hover and definition

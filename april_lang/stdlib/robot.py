@@ -196,19 +196,24 @@ def delay(ctx: NativeContext, t: float) -> None:
     robot(ctx).delay(t)
 
 
+def six(values: tuple[float, ...]) -> tuple[float, float, float, float, float, float]:
+    """The six numbers of a FORCE or DISTANCES (the interface gives every one of them)."""
+    a, b, c, d, e, f = (float(v) for v in values)
+    return a, b, c, d, e, f
+
+
 def force_def(_ctx: NativeContext, *f: float) -> V.Force:
     names = "fx fy fz mx my mz"
-    return V.Force(tuple(float(v) for v in A.reals("ForceDef", names, f, "N or N·m", A.MAX_FORCE, und=True)))
+    return V.Force(six(A.reals("ForceDef", names, f, "N or N·m", A.MAX_FORCE, und=True)))
 
 
 def distance_def(_ctx: NativeContext, *d: float) -> V.Distances:
     names = "dRF dLF dRC dLC dRE dLE".split()
-    return V.Distances(
-        tuple(
-            float(A.real("DistanceDef", n, v, "mm", 0.0, A.MAX_DISTANCE, und=True))
-            for n, v in zip(names, d, strict=True)
-        )
+    checked = (
+        A.real("DistanceDef", n, v, "mm", 0.0, A.MAX_DISTANCE, und=True)
+        for n, v in zip(names, d, strict=True)
     )
+    return V.Distances(six(tuple(checked)))
 
 
 def gain_def(_ctx: NativeContext, *k: float) -> V.Gain:
