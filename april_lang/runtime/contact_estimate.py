@@ -21,6 +21,8 @@ from __future__ import annotations
 import math
 from collections import deque
 
+import numpy as np
+
 FORGET_TIME = 0.5  # s: pairs older than this weigh less than 1/e
 MIN_DEPTH = 0.004  # mm of accumulated |Δd| before the ratio is taken (about 0.5 N on 138 N/mm)
 MIN_STIFFNESS = 0.1  # N/mm
@@ -89,9 +91,11 @@ class SurfaceTracker:
         self.learnt = 0.0  # s of β learning so far
         self.beta = 0.0
         self.path: deque[tuple[list[float], list[float]]] = deque(maxlen=self.length)  # position, force
+        self.forces = ForceWindow(self.length)  # the path's forces again, as one array
 
     def reset(self) -> None:
         self.path.clear()
+        self.forces.clear()
 
     def update(
         self,
@@ -117,10 +121,11 @@ class SurfaceTracker:
             return _unit(force)
         along = [tx / t, ty / t, tz / t]
         self.path.append((position, force))
+        self.forces.push(force)
         angle = _angle(force, along, axis)
-        tilt = self.steady_tilt(along, axis, stiffness)
-        if tilt is not None:  # β: the running mean of (force angle − path angle) over steady stretches
-            mean = sum(_angle(f, along, axis) for _, f in self.path) / len(self.path)
+        steady = self.steady_tilt(along, axis, stiffness)
+        if steady is not None:  # β: the running mean of (force angle − path angle) over steady stretches
+            tilt, mean = steady
             self.learnt += period
             self.beta += (mean - tilt - self.beta) * min(1.0, period / self.learnt)
         if self.learnt < FRICTION_TIME:
@@ -132,10 +137,12 @@ class SurfaceTracker:
         c, si = math.cos(theta), math.sin(theta)
         return [c * axis[0] + si * along[0], c * axis[1] + si * along[1], c * axis[2] + si * along[2]]
 
-    def steady_tilt(self, along: list[float], axis: list[float], stiffness: float | None) -> float | None:
+    def steady_tilt(
+        self, along: list[float], axis: list[float], stiffness: float | None
+    ) -> tuple[float, float] | None:
         """The surface's tilt along the last PATH_TIME of path, when it is long enough and the
         force's angle (and, with no stiffness to correct for the depth, its size) stayed
-        steady along it."""
+        steady along it; with the force's mean angle (_angle) along it."""
         if len(self.path) < self.length:
             return None
         (p0, f0), (p1, f1) = self.path[0], self.path[-1]
@@ -144,18 +151,59 @@ class SurfaceTracker:
         dz = d[0] * axis[0] + d[1] * axis[1] + d[2] * axis[2]
         if ds < MIN_PATH:
             return None
-        angles = [_angle(f, along, axis) for _, f in self.path]
+        angles = self.forces.angles(along, axis)
         if max(angles) - min(angles) > STEADY_ANGLE:
             return None
         if stiffness is None:
-            sizes = [math.sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) for _, f in self.path]
+            sizes = self.forces.sizes()
             if max(sizes) - min(sizes) > STEADY_FORCE * sum(sizes) / len(sizes):
                 return None
         else:  # the surface moved by the tool's motion less the depth it sank
             push0 = f0[0] * axis[0] + f0[1] * axis[1] + f0[2] * axis[2]
             push1 = f1[0] * axis[0] + f1[1] * axis[1] + f1[2] * axis[2]
             dz -= (push1 - push0) / stiffness
-        return math.atan2(-dz, ds)  # the surface rising toward −axis: a positive tilt
+        return math.atan2(-dz, ds), sum(angles) / len(angles)  # tilt > 0: the surface rising toward −axis
+
+
+class ForceWindow:
+    """The forces of the last `length` periods, oldest first, as three arrays (x, y, z), for the
+    tracker's pass over all of them every period (300 forces at 1 ms): each force is written
+    twice, at its slot and `length` further on, so that the window is always one slice. The
+    passes give the same numbers as _angle and math.sqrt force by force: numpy's elementwise
+    products and sums round as Python's do, taken in the same order, and the angles are the
+    math module's atan2 (numpy's own may differ in the last bit, and Fig. 4a's settle shows it)."""
+
+    def __init__(self, length: int) -> None:
+        self.length = length
+        self.buffer = np.zeros((3, 2 * length))
+        self.count = 0
+
+    def clear(self) -> None:
+        self.count = 0
+
+    def push(self, force: list[float]) -> None:
+        slot = self.count % self.length
+        self.buffer[:, slot] = self.buffer[:, slot + self.length] = force
+        self.count += 1
+
+    def window(self) -> np.ndarray:
+        if self.count < self.length:
+            return self.buffer[:, : self.count]
+        start = self.count % self.length
+        return self.buffer[:, start : start + self.length]
+
+    def angles(self, along: list[float], axis: list[float]) -> list[float]:
+        """_angle of every force of the window, oldest first."""
+        f0, f1, f2 = self.window()
+        (s0, s1, s2), (z0, z1, z2) = along, axis
+        fs = f0 * s0 + f1 * s1 + f2 * s2
+        fz = f0 * z0 + f1 * z1 + f2 * z2
+        return list(map(math.atan2, fs.tolist(), fz.tolist()))
+
+    def sizes(self) -> list[float]:
+        """|f| of every force of the window, oldest first."""
+        f0, f1, f2 = self.window()
+        return np.sqrt(f0 * f0 + f1 * f1 + f2 * f2).tolist()
 
 
 def _angle(force: list[float], along: list[float], axis: list[float]) -> float:

@@ -19,6 +19,10 @@ The guard watches the error of each controlled force axis, period by period:
 
 On either it reports what it saw (the axis, the frequency and the swing); CompMove stops
 the arm with STATUS Unstable.
+
+The window holds hundreds of periods at a fast period (600 at 1 ms), and the test runs every
+period: the window's largest and least values are kept as they come (WindowRange), so that a
+window whose swing is below the floor, nearly every one, is let go without a pass over it.
 """
 
 from __future__ import annotations
@@ -60,6 +64,7 @@ class StabilityGuard:
         self.length = max(MIN_PERIODS, int(round(WINDOW / period)))
         self.floor = [max(MIN_AMPLITUDE, SETPOINT_FRACTION * abs(setpoint[a])) for a in axes]
         self.history = [deque(maxlen=self.length) for _ in axes]
+        self.ranges = [WindowRange(self.length) for _ in axes]
         self.breaks: deque[float] = deque()
         self.time = 0.0
 
@@ -73,9 +78,14 @@ class StabilityGuard:
             self.breaks.popleft()
         if len(self.breaks) >= MAX_BREAKS:
             return Oscillation(self.axes[0], len(self.breaks) / BREAK_WINDOW, 0.0, True, len(self.breaks))
-        for history, axis, floor, e in zip(self.history, self.axes, self.floor, errors, strict=True):
+        for history, extremes, axis, floor, e in zip(
+            self.history, self.ranges, self.axes, self.floor, errors, strict=True
+        ):
             history.append(e)
-            if len(history) == self.length:
+            extremes.push(e)
+            # oscillation() lets a window whose half-swing is under the floor go at once: the
+            # same test on the kept extremes, without the pass
+            if len(history) == self.length and (extremes.high() - extremes.low()) / 2 >= floor:
                 seen = self.oscillation(list(history), floor)
                 if seen is not None:
                     return Oscillation(axis, *seen, False)
@@ -100,3 +110,37 @@ class StabilityGuard:
         if crossings < MIN_CROSSINGS:
             return None
         return crossings / 2 / (len(x) * self.period), amplitude
+
+
+class WindowRange:
+    """The largest and the least of the last `length` values pushed, each push O(1) on average:
+    two monotonic queues of (index, value), the candidates for the maximum (values falling) and
+    for the minimum (values rising). The values are the pushed ones themselves, so the range is
+    exactly max(x) − min(x) of the window."""
+
+    def __init__(self, length: int) -> None:
+        self.length = length
+        self.count = 0
+        self.highs: deque[tuple[int, float]] = deque()
+        self.lows: deque[tuple[int, float]] = deque()
+
+    def push(self, value: float) -> None:
+        i, highs, lows = self.count, self.highs, self.lows
+        self.count += 1
+        while highs and highs[-1][1] <= value:
+            highs.pop()
+        highs.append((i, value))
+        while lows and lows[-1][1] >= value:
+            lows.pop()
+        lows.append((i, value))
+        oldest = i - self.length  # the index that has just left the window
+        if highs[0][0] <= oldest:
+            highs.popleft()
+        if lows[0][0] <= oldest:
+            lows.popleft()
+
+    def high(self) -> float:
+        return self.highs[0][1]
+
+    def low(self) -> float:
+        return self.lows[0][1]
