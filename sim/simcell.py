@@ -147,6 +147,8 @@ class SimCell:
             Obstacles(self.cell.boxes), _tool_spheres(self.workcell.tools[HELD_TOOL]), ROBOT_COMPLIANCE
         )
         self._last_contact: ContactResult | None = None
+        # the tool link's rotation as pybullet gives it (9 floats by rows), for the tick _rotation_tick
+        self._rotation, self._rotation_tick = (1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0), -1
         self._state = self._tool_state()  # fetched after every step: the pose the next tick starts from
         # the tool link's last linear (of its centre of mass) and angular velocities, rings
         self._velocities = [_STILL] * (ACCEL_WINDOW + 1)
@@ -205,8 +207,14 @@ class SimCell:
     def _contact_wrench(self, state: tuple) -> ContactResult | None:
         if not self._contact.may_touch(state[4]):  # the cheap test first: most ticks end here
             return None
-        rotation = pb.getMatrixFromQuaternion(state[5])
-        return self._contact.wrench(state[4], rotation, state[0], state[6], state[7])
+        return self._contact.wrench(state[4], self._tick_rotation(), state[0], state[6], state[7])
+
+    def _tick_rotation(self) -> tuple:
+        """The tool link's rotation (9 floats, by rows) this tick, from the state fetched after
+        the step: made once per tick for the contact, the flange pose and the force sensor."""
+        if self._rotation_tick != self._ticks:
+            self._rotation, self._rotation_tick = pb.getMatrixFromQuaternion(self._state[5]), self._ticks
+        return self._rotation
 
     def _tick_pose(self) -> np.ndarray:
         """The tool link's frame (world) this tick, from the state fetched after the step;
@@ -222,7 +230,7 @@ class SimCell:
         flange link's state costs twice as much, on every control period; the two agree to
         5e-8 m.)"""
         if self._flange_tick != self._ticks:
-            r0, r1, r2, r3, r4, r5, r6, r7, r8 = pb.getMatrixFromQuaternion(self._state[5])
+            r0, r1, r2, r3, r4, r5, r6, r7, r8 = self._tick_rotation()
             (x, y, z), back = self._state[4], _TOOL_Z
             self._flange = np.array(
                 [
@@ -278,6 +286,7 @@ class SimCell:
         self._spins = [_STILL] * (ACCEL_WINDOW + 1)
         self._last_contact = None
         self._pose_tick = self._flange_tick = -1
+        self._rotation_tick = -1
 
     def set_surfaces(self, surface: Surface, series_compliance: float = ROBOT_COMPLIANCE) -> None:
         """Give every box of the cell the same contact Surface, met through
@@ -327,7 +336,7 @@ class SimCell:
         # plain floats: a read of the sensor is on the hot path and numpy's per-call cost
         # dominates on three numbers. The sensor's axes are the tool link's.
         m, (gx, gy, gz) = self._tool.mass, _GRAVITY
-        r0, r1, r2, r3, r4, r5, r6, r7, r8 = rotation = pb.getMatrixFromQuaternion(self._state[5])
+        r0, r1, r2, r3, r4, r5, r6, r7, r8 = rotation = self._tick_rotation()
         ax, ay, az = self._load_acceleration(rotation)
         wx, wy, wz = m * (ax - gx), m * (ay - gy), m * (az - gz)
         force = [r0 * wx + r3 * wy + r6 * wz, r1 * wx + r4 * wy + r7 * wz, r2 * wx + r5 * wy + r8 * wz]

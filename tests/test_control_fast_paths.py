@@ -8,6 +8,7 @@ import math
 import random
 from collections import deque
 
+import numpy as np
 import pytest
 
 from april_lang.runtime.contact_estimate import ForceWindow, _angle
@@ -63,3 +64,12 @@ def test_force_window_gives_the_angles_and_sizes_force_by_force(length):
         if k == 2 * length:
             forces.clear()
             window.clear()
+
+
+def test_the_force_sensor_draws_its_noise_as_one_draw_per_read_would():
+    from sim.sensors.force import NOISE_BLOCK, ForceTorqueSensor
+
+    sensor = ForceTorqueSensor(np.random.default_rng(5))
+    plain = np.random.default_rng(5)
+    for _ in range(NOISE_BLOCK + 10):  # across a block's end
+        assert sensor._gauge_noise().tolist() == plain.normal(0.0, sensor._noise_counts, 6).tolist()

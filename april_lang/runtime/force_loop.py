@@ -81,6 +81,7 @@ class ForceLoop:
         push = pushing[:3] * np.array(self.compliant[:3])
         norm = float(np.linalg.norm(push))
         self.axis = (push / norm).tolist() if norm > 0.0 else None
+        self.axis_array = np.array(self.axis) if self.axis is not None else None
         self.touch_force = TOUCH_FORCE * norm
         self.surface = SurfaceTracker(robot.period_s) if self.axis is not None else None
         self.ref_rotation, self.ref_position = ref[:3, :3], ref[:3, 3]
@@ -92,6 +93,8 @@ class ForceLoop:
         self.episode_peak = 0.0  # the largest |f|/|Fd| of the contact now held
         self.warned = False
         self.approach_cap = self.speed_bound(self.estimate.value)
+        # |Fd| on the compliant translational axes: the guarded approach runs at k·|Fd| (pace)
+        self.push_size = float(np.linalg.norm(np.nan_to_num(self.setpoint[:3]) * self.compliant[:3]))
 
     def speed_bound(self, stiffness: float) -> float:
         """mm/s: the correction that grows the force by LANDING_FORCE in one period."""
@@ -107,6 +110,9 @@ class ForceLoop:
     def set_matrix(self, matrix: np.ndarray) -> None:
         self.matrix = matrix
         self.law, self.setpoint0 = damping.masked(matrix, self.setpoint)
+        self.setpoint0_list = (
+            self.setpoint0.tolist()
+        )  # (floats: the guard's arithmetic on numpy scalars is slow)
 
     # ---------------------------------------------------------------- each period
 
@@ -141,23 +147,24 @@ class ForceLoop:
         self.episode_peak = max(self.episode_peak, peak) if self.touching else 0.0
         return self.touching, broke
 
-    def observe(self, fc: list[float], rows: list[list[float]], nominal: list[float]) -> list[float]:
-        """Learn from this period's wrench (compliance frame) and flange pose (rows, m): the
+    def observe(self, fc: list[float], flange: np.ndarray, nominal: list[float]) -> list[float]:
+        """Learn from this period's wrench (compliance frame) and flange pose (4×4, m): the
         normal, the stiffness, and with them the scheduled gain. The feed-forward velocity of
         the default law (compliance frame, mm/s), zeros otherwise."""
-        rf = np.array(rows)[:3]
+        rf = flange[:3]
         rotation = rf[:, :3] @ self.ref_rotation  # the compliance frame in the world
-        position = rf[:, :3] @ self.ref_position + rf[:, 3] / 1e-3  # its origin, world, mm
+        position = (rf[:, :3] @ self.ref_position + rf[:, 3] / 1e-3).tolist()  # its origin, world, mm
         f = fc[:3]
         normal = None
         pressing = self.axis is not None and f[0] * f[0] + f[1] * f[1] + f[2] * f[2] >= self.touch_force**2
+        axis_world = (rotation @ self.axis_array).tolist() if pressing else None
         if pressing and self.surface is not None:
-            assert self.axis is not None
+            assert axis_world is not None
             seen = self.surface.update(
                 (rotation @ np.array(f)).tolist(),
                 (rotation @ np.array(nominal[:3])).tolist(),
-                (rotation @ np.array(self.axis)).tolist(),
-                position.tolist(),
+                axis_world,
+                position,
                 self.robot.period_s,
                 self.estimate.value if self.estimate.known else None,
             )
@@ -165,10 +172,11 @@ class ForceLoop:
         elif self.surface is not None:
             self.surface.reset()
         if pressing:  # the depth along the normal, or along the push until the normal is known
+            assert self.axis is not None and axis_world is not None
             toward = normal if normal is not None else self.axis
-            along = (rotation @ np.array(toward)).tolist()
+            along = (rotation @ np.array(normal)).tolist() if normal is not None else axis_world
             force = toward[0] * f[0] + toward[1] * f[1] + toward[2] * f[2]
-            self.estimate.update(position.tolist(), along, force, True)
+            self.estimate.update(position, along, force, True)
         else:
             self.estimate.update([0.0, 0.0, 0.0], [0.0, 0.0, 0.0], 0.0, False)
         if self.estimate.known:
@@ -185,7 +193,7 @@ class ForceLoop:
         where it started, and one that lost the surface finds it again near where it lost it."""
         if not self.auto or self.touching or self.axis is None:
             return nominal
-        approach = self.k_force * float(np.linalg.norm(np.nan_to_num(self.setpoint[:3]) * self.compliant[:3]))
+        approach = self.k_force * self.push_size
         v = (nominal[0] ** 2 + nominal[1] ** 2 + nominal[2] ** 2) ** 0.5
         if v <= approach:
             return nominal
@@ -222,7 +230,8 @@ class ForceLoop:
         measured (compliance frame, the load's inertia in it)."""
         if not self.contact_made:
             return None
-        return self.guard.update([self.setpoint0[i] - measured[i] for i in self.watched], broke)
+        setpoint = self.setpoint0_list
+        return self.guard.update([setpoint[i] - measured[i] for i in self.watched], broke)
 
     # ---------------------------------------------------------------- reports
 

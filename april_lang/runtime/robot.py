@@ -272,11 +272,12 @@ class Robot:
     ) -> None:
         """The trace row of a period whose motion read the backend itself (CompMove's loop),
         from those readings: the same cells, computed as begin_period's row computes them."""
+        assert self.trace is not None
         flange = flange_m.copy()
         flange[:3, 3] /= frames.MM
-        wrench = self.force_reader.compensated(raw, flange_m)
-        sample = Sample(self.backend.time(), q, None, flange, wrench, ir, us, self.motion.cms @ wrench)
-        self.write_row(sample, name, "")
+        wrench = self.motion.cms @ self.force_reader.compensated(raw, flange_m)
+        pose = frames.decompose(flange @ self.motion.frame)
+        self.trace.row(self.backend.time(), pose, wrench, ir, us, name, self.source_line, "", np.degrees(q))
 
     def wrench_to(self, frame_in_flange: np.ndarray) -> np.ndarray:
         """cMs: the 6×6 taking a sensor-frame wrench to a frame fixed to the flange (mm)."""

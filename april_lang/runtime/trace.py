@@ -13,9 +13,11 @@ acts on through its compliant axes, space-separated ("fz", "d_RF d_LF"; empty ou
 CompMove), so that a plot can tell a controlled axis from a setpoint that is only written
 down; stop: on the row a safety stop ended a motion in, its message (commas made ';').
 
-Rows are written as they come; ``close`` flushes and closes, and the runtime calls it
-on every stop, errors included, so the file is complete up to the stop. ``copy_to`` starts
-writing the following rows to a second file as well (the REPL's ``:trace FILE``).
+Rows are kept as their numbers and formatted in batches of ROWS_PER_WRITE, one format
+operation and one write per batch (at 1 ms a row a period is 1,000 rows a second of the
+run); ``flush`` writes what is kept, and the runtime calls it on every stop; ``close``
+flushes and closes, errors included, so the file is complete up to the stop. ``copy_to``
+starts writing the following rows to a second file as well (the REPL's ``:trace FILE``).
 """
 
 from __future__ import annotations
@@ -57,8 +59,11 @@ COLUMNS = (
 )
 
 
-_HEAD = "%.4f," + "%.3f," * 6 + "%.3f,%.3f,%.3f,%.4f,%.4f,%.4f,"  # t, the pose, the wrench
-_TAIL = ",%.3f,%.3f,%.3f,%.3f,%.3f,%.3f,"  # q1..q6, then the setpoint cells
+# One row: t, the pose, the wrench; the IR cells (one string), us, motion, line, status; q1..q6;
+# the setpoint and controlled cells (one string), stop
+_ROW = "%.4f," + "%.3f," * 6 + "%.3f,%.3f,%.3f,%.4f,%.4f,%.4f," + "%s," * 5 + "%.3f," * 6 + "%s,%s\n"
+_STATUS, _STOP = 17, 25  # where the status and the stop go among a row's values
+ROWS_PER_WRITE = 256
 
 
 def _distance(d: float) -> str:
@@ -99,8 +104,9 @@ class Trace:
         self.file: TextIO | None = open(self.path, "w", encoding="utf-8", newline="")
         self.file.write(",".join(COLUMNS) + "\n")
         self.copy: TextIO | None = None  # a second file the rows also go to (copy_to)
-        self.pending: tuple[str, str, str] | None = None  # the last row, whose status may still be set
-        self.pending_stop = ""  # the stop cell of that row
+        self.pending: list | None = None  # the last row's values, whose status and stop may still be set
+        self.batch: list = []  # the values of the rows before it, not yet written ...
+        self.batched = 0  # ... so many rows
         self.setpoint: Force | Distances | None = None  # the runtime sets it while a CompMove runs
         self.controlled: np.ndarray | None = None  # and this (controlled_components), 6 booleans
         self._setpoint_of_cells: Force | Distances | None = None  # the setpoint _setpoint_cells shows
@@ -123,36 +129,50 @@ class Trace:
             return
         ir_cells = ",".join(_distance(d) for d in ir.tolist()) if ir is not None else ",,,,,"
         us_cell = "" if us is None else _distance(us)
-        self._write_pending()
+        self._keep_pending()
         if self.setpoint is not self._setpoint_of_cells or self.controlled is not self._controlled_of_cells:
             # constant during a motion: made once
             self._setpoint_of_cells, self._controlled_of_cells = self.setpoint, self.controlled
             self._setpoint_cells = _setpoint_cells(self.setpoint, self.controlled)
-        # one %-format per part, on floats (numpy scalars format slower)
-        head = _HEAD % (t, *pose, *wrench.tolist()) + f"{ir_cells},{us_cell},{motion},{line},"
-        tail = _TAIL % tuple(q_deg.tolist()) + self._setpoint_cells + ","
-        self.pending = (head, status, tail)
+        self.pending = [
+            t, *pose, *wrench.tolist(), ir_cells, us_cell, motion, line, status, *q_deg.tolist(),
+            self._setpoint_cells, "",
+        ]  # fmt: skip
 
     def mark_status(self, status: str) -> None:
         """Set the status cell of the last row written (the period a motion ended in)."""
         if self.pending is not None:
-            self.pending = (self.pending[0], status, self.pending[2])
+            self.pending[_STATUS] = status
 
     def mark_stop(self, message: str) -> None:
         """Set the stop cell of the last row written: the safety stop's message."""
         if self.pending is not None:
-            self.pending_stop = message.replace(",", ";").replace("\n", " ")
+            self.pending[_STOP] = message.replace(",", ";").replace("\n", " ")
 
-    def _write_pending(self) -> None:
-        if self.pending is not None and self.file is not None:
-            text = "".join(self.pending) + self.pending_stop + "\n"
+    def _keep_pending(self) -> None:
+        """The last row joins the batch (its cells are final now); a full batch is written."""
+        if self.pending is not None:
+            self.batch += self.pending
+            self.batched += 1
+            self.pending = None
+            if self.batched >= ROWS_PER_WRITE:
+                self._write_batch()
+
+    def _write_batch(self) -> None:
+        if self.batched and self.file is not None:
+            text = (_ROW * self.batched) % tuple(self.batch)
             try:
                 self.file.write(text)
             except OSError as e:
                 self.failed(e)
             if self.copy is not None:
                 self.copy.write(text)
-            self.pending, self.pending_stop = None, ""
+        self.batch, self.batched = [], 0
+
+    def _write_pending(self) -> None:
+        """Write every row kept, the last one too (its cells cannot be set any more)."""
+        self._keep_pending()
+        self._write_batch()
 
     def failed(self, e: OSError) -> None:
         """A write failed: keep the error for close, write no more."""

@@ -79,6 +79,10 @@ ADC_MIN, ADC_MAX = -(2 ** (ADC_BITS - 1)), 2 ** (ADC_BITS - 1) - 1
 # rating still reconstructs beyond it and reads the rated value after the final clip.
 RATED_FRACTION_OF_FULL_SCALE = 0.9
 GAUGE_NOISE_COUNTS = 0.25  # rms noise of each bridge + amplifier, in A/D counts (0.61 mV)
+# The gauge noise is drawn for this many reads at once: the same numbers, in the same order,
+# as one draw of six per read (the generator fills an array value by value), at a fraction
+# of the cost of a call per read.
+NOISE_BLOCK = 256
 
 
 def beam_loads(gauges: tuple[GaugePair, ...] = GAUGES, radius: float = BEAM_RADIUS) -> np.ndarray:
@@ -131,6 +135,8 @@ class ForceTorqueSensor:
         self._k_per_count = CALIBRATION_MATRIX * ADC_LSB  # counts -> W
         self._counts = np.zeros(6)
         self.saturated = False  # was a channel's signal beyond an A/D rail in the last read?
+        self._noise_block = np.zeros((NOISE_BLOCK, 6))  # the gauge noise of the reads to come ...
+        self._next_noise = NOISE_BLOCK  # ... from this row on (none drawn yet)
 
     @property
     def last_counts(self) -> np.ndarray:
@@ -141,10 +147,19 @@ class ForceTorqueSensor:
         """S (6,): the noise-free amplified bridge signals, V, before the A/D."""
         return SIGNAL_MATRIX @ np.asarray(true_wrench, dtype=float)
 
+    def _gauge_noise(self) -> np.ndarray:
+        """This read's noise on the six channels, counts: normal(0, σ, 6), taken from a block
+        drawn NOISE_BLOCK reads at a time (loc + scale·z, as one call per read would give)."""
+        if self._next_noise == NOISE_BLOCK:
+            self._noise_block = self._rng.normal(0.0, self._noise_counts, (NOISE_BLOCK, 6))
+            self._next_noise = 0
+        counts = self._noise_block[self._next_noise].copy()
+        self._next_noise += 1
+        return counts
+
     def read(self, true_wrench: np.ndarray) -> np.ndarray:
         """One sample: the reading (6,) for the wrench acting now."""
-        # loc + scale·z: the same numbers as standard_normal(6)·scale, in one call
-        counts = self._rng.normal(0.0, self._noise_counts, 6)
+        counts = self._gauge_noise()
         counts += self._counts_per_newton @ true_wrench
         np.rint(counts, out=counts)
         channels = counts.tolist()  # (min and max of six plain floats: cheaper than numpy's)
