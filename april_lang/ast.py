@@ -31,8 +31,8 @@ change it only by adding fields with defaults, so both sides keep working.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Literal, TypeVar, dataclass_transform
 
 if TYPE_CHECKING:
     from april_lang.symbols import ProcSym, VarSym
@@ -41,6 +41,8 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True, slots=True)
 class Pos:
+    """A place in the source: 1-based line and column."""
+
     line: int
     col: int
 
@@ -48,22 +50,70 @@ class Pos:
         return f"{self.line}:{self.col}"
 
 
-@dataclass(eq=False)
+# ---------------------------------------------------------------- node classes
+
+N = TypeVar("N", bound=type)
+_ANNOTATION = object()
+_REQUIRED = object()
+
+
+def annotation(*, init: Literal[False] = False) -> Any:
+    """A field the checker fills: None until then, and not an argument of the constructor."""
+    return _ANNOTATION
+
+
+@dataclass_transform(eq_default=False, field_specifiers=(annotation,))
+def node(cls: N) -> N:
+    """``@dataclass(eq=False)`` for a node class, at a fraction of its price: the fields in the
+    order declared (the base class's first) make the constructor's arguments, those with a value
+    optional; annotation() fields start as None. repr and pattern matching are a dataclass's.
+
+    (The sixty node classes made by @dataclass cost a process start more than parsing, checking
+    and compiling a short program: dataclasses inspects each class and compiles two functions
+    for it; this compiles one.)
+    """
+    fields = list(getattr(cls, "__match_args__", ()))  # the base class's
+    defaults = dict(getattr(cls, "_defaults", {}))
+    for name in cls.__dict__.get("__annotations__", {}):
+        value = cls.__dict__.get(name, _REQUIRED)
+        if value is _ANNOTATION:
+            setattr(cls, name, None)
+            continue
+        fields.append(name)
+        if value is not _REQUIRED:
+            defaults[name] = value
+    arguments = ", ".join(f"{f}=_{f}" if f in defaults else f for f in fields)
+    body = "".join(f"\n    self.{f} = {f}" for f in fields) or "\n    pass"
+    namespace = {f"_{f}": value for f, value in defaults.items()}
+    exec(f"def __init__(self, {arguments}):{body}", namespace)
+    init = namespace["__init__"]
+    init.__qualname__ = f"{cls.__qualname__}.__init__"
+    setattr(cls, "__init__", init)  # noqa: B010 -- (a class of N, unknown to type checkers)
+    setattr(cls, "__match_args__", tuple(fields))  # noqa: B010
+    setattr(cls, "_defaults", defaults)  # noqa: B010
+    return cls
+
+
+@node
 class Node:
     pos: Pos
+
+    def __repr__(self) -> str:
+        fields = ", ".join(f"{f}={getattr(self, f)!r}" for f in self.__match_args__)
+        return f"{type(self).__qualname__}({fields})"
 
 
 # ---------------------------------------------------------------- names
 
 
-@dataclass(eq=False)
+@node
 class Ident(Node):
     """A bare identifier where the grammar wants a name (declared names, field names)."""
 
     name: str
 
 
-@dataclass(eq=False)
+@node
 class QualIdent(Node):
     """``A`` or ``M.A`` in a type position (module-qualified names)."""
 
@@ -73,30 +123,30 @@ class QualIdent(Node):
 # ---------------------------------------------------------------- types
 
 
-@dataclass(eq=False)
+@node
 class TypeExpr(Node):
     # Filled by the checker: the resolved type object.
-    type: Any = field(default=None, init=False, repr=False)
+    type: Any = annotation()
 
 
-@dataclass(eq=False)
+@node
 class NamedType(TypeExpr):
     name: QualIdent
 
 
-@dataclass(eq=False)
+@node
 class EnumType(TypeExpr):
     names: list[Ident]
 
 
-@dataclass(eq=False)
+@node
 class SubrangeType(TypeExpr):
     base: QualIdent | None  # PIM's  T[lo..hi]
     lo: Expr
     hi: Expr
 
 
-@dataclass(eq=False)
+@node
 class ArrayType(TypeExpr):
     """``ARRAY i1, i2 OF elem`` -- several index types mean nested arrays."""
 
@@ -104,13 +154,13 @@ class ArrayType(TypeExpr):
     elem: TypeExpr
 
 
-@dataclass(eq=False)
+@node
 class FieldList(Node):
     names: list[Ident]
     typ: TypeExpr
 
 
-@dataclass(eq=False)
+@node
 class VariantPart(Node):
     """``CASE tag: T OF labels: fields | ... ELSE fields END`` inside a RECORD."""
 
@@ -120,22 +170,22 @@ class VariantPart(Node):
     else_fields: list[FieldList | VariantPart] | None
 
 
-@dataclass(eq=False)
+@node
 class RecordType(TypeExpr):
     fields: list[FieldList | VariantPart]
 
 
-@dataclass(eq=False)
+@node
 class SetType(TypeExpr):
     base: TypeExpr
 
 
-@dataclass(eq=False)
+@node
 class PointerType(TypeExpr):
     target: TypeExpr  # a NamedType may name a type declared later in the same TYPE section
 
 
-@dataclass(eq=False)
+@node
 class FormalType(Node):
     """Type of a formal parameter: ``T`` or ``ARRAY OF T`` (open array)."""
 
@@ -143,7 +193,7 @@ class FormalType(Node):
     name: QualIdent
 
 
-@dataclass(eq=False)
+@node
 class ProcType(TypeExpr):
     """``PROCEDURE (VAR INTEGER, ARRAY OF CHAR): REAL``."""
 
@@ -154,31 +204,31 @@ class ProcType(TypeExpr):
 # ---------------------------------------------------------------- expressions
 
 
-@dataclass(eq=False)
+@node
 class Expr(Node):
     # Filled by the checker.
-    type: Any = field(default=None, init=False, repr=False)
-    const_value: Any = field(default=None, init=False, repr=False)  # set when the expression is constant
+    type: Any = annotation()
+    const_value: Any = annotation()  # set when the expression is constant
 
 
-@dataclass(eq=False)
+@node
 class Name(Expr):
     """An identifier in an expression or designator; may name a module (``Frames`` in ``Frames.Trans``)."""
 
     name: str
-    symbol: Any = field(default=None, init=False, repr=False)
+    symbol: Any = annotation()
 
 
-@dataclass(eq=False)
+@node
 class Field(Expr):
     """``base.name``: a record field, or a qualified name when base names a module."""
 
     base: Expr
     name: str
-    symbol: Any = field(default=None, init=False, repr=False)
+    symbol: Any = annotation()
 
 
-@dataclass(eq=False)
+@node
 class Index(Expr):
     """``base[i, j]``; several indices are nested indexing."""
 
@@ -186,25 +236,25 @@ class Index(Expr):
     indices: list[Expr]
 
 
-@dataclass(eq=False)
+@node
 class Deref(Expr):
     """``base^``."""
 
     base: Expr
 
 
-@dataclass(eq=False)
+@node
 class Call(Expr):
     """A function call in an expression (also used for procedure-call statements, see ProcCall)."""
 
     func: Expr
     args: list[Expr]
     # Filled by the checker.
-    call_kind: str | None = field(default=None, init=False, repr=False)
-    std_name: str | None = field(default=None, init=False, repr=False)
+    call_kind: str | None = annotation()
+    std_name: str | None = annotation()
 
 
-@dataclass(eq=False)
+@node
 class Binary(Expr):
     """op is the operator's spelling normalised: + - * / DIV MOD AND OR = # < <= > >= IN.
 
@@ -213,10 +263,10 @@ class Binary(Expr):
     op: str
     left: Expr
     right: Expr
-    operand_type: Any = field(default=None, init=False, repr=False)  # filled by the checker
+    operand_type: Any = annotation()  # filled by the checker
 
 
-@dataclass(eq=False)
+@node
 class Unary(Expr):
     """op is one of + - NOT (``~`` is given as NOT)."""
 
@@ -224,37 +274,37 @@ class Unary(Expr):
     operand: Expr
 
 
-@dataclass(eq=False)
+@node
 class IntLit(Expr):
     value: int
 
 
-@dataclass(eq=False)
+@node
 class RealLit(Expr):
     value: float
 
 
-@dataclass(eq=False)
+@node
 class CharLit(Expr):
     """``0C``, ``101C`` (octal character codes)."""
 
     value: str
 
 
-@dataclass(eq=False)
+@node
 class StringLit(Expr):
     """'...' or "..."; a string of length 1 is also usable as a CHAR (checker's job)."""
 
     value: str
 
 
-@dataclass(eq=False)
+@node
 class SetElem(Node):
     lo: Expr
     hi: Expr | None
 
 
-@dataclass(eq=False)
+@node
 class SetLit(Expr):
     """``{1, 3..5}`` (type None: BITSET) or ``Colours{red}``."""
 
@@ -265,66 +315,66 @@ class SetLit(Expr):
 # ---------------------------------------------------------------- statements
 
 
-@dataclass(eq=False)
+@node
 class Stmt(Node):
     pass
 
 
-@dataclass(eq=False)
+@node
 class Assign(Stmt):
     target: Expr
     value: Expr
 
 
-@dataclass(eq=False)
+@node
 class ProcCall(Stmt):
     """A procedure call statement; ``args`` is None when written without parentheses."""
 
     proc: Expr
     args: list[Expr] | None
     # Filled by the checker, as for Call.
-    call_kind: str | None = field(default=None, init=False, repr=False)
-    std_name: str | None = field(default=None, init=False, repr=False)
+    call_kind: str | None = annotation()
+    std_name: str | None = annotation()
 
 
-@dataclass(eq=False)
+@node
 class If(Stmt):
     branches: list[tuple[Expr, list[Stmt]]]  # IF and each ELSIF
     else_body: list[Stmt] | None
 
 
-@dataclass(eq=False)
+@node
 class CaseLabel(Node):
     lo: Expr
     hi: Expr | None  # a range lo..hi
 
 
-@dataclass(eq=False)
+@node
 class CaseArm(Node):
     labels: list[CaseLabel]
     body: list[Stmt]
 
 
-@dataclass(eq=False)
+@node
 class Case(Stmt):
     expr: Expr
     arms: list[CaseArm]
     else_body: list[Stmt] | None
 
 
-@dataclass(eq=False)
+@node
 class While(Stmt):
     cond: Expr
     body: list[Stmt]
 
 
-@dataclass(eq=False)
+@node
 class Repeat(Stmt):
     body: list[Stmt]
     cond: Expr
 
 
-@dataclass(eq=False)
+@node
 class For(Stmt):
     var: Name
     start: Expr
@@ -333,24 +383,24 @@ class For(Stmt):
     body: list[Stmt]
 
 
-@dataclass(eq=False)
+@node
 class Loop(Stmt):
     body: list[Stmt]
 
 
-@dataclass(eq=False)
+@node
 class Exit(Stmt):
     pass
 
 
-@dataclass(eq=False)
+@node
 class With(Stmt):
     record: Expr
     body: list[Stmt]
-    slot: VarSym | None = field(default=None, init=False, repr=False)  # filled by the checker
+    slot: VarSym | None = annotation()  # filled by the checker
 
 
-@dataclass(eq=False)
+@node
 class Return(Stmt):
     value: Expr | None
 
@@ -358,62 +408,62 @@ class Return(Stmt):
 # ---------------------------------------------------------------- declarations
 
 
-@dataclass(eq=False)
+@node
 class Decl(Node):
     pass
 
 
-@dataclass(eq=False)
+@node
 class ConstDecl(Decl):
     name: Ident
     value: Expr
 
 
-@dataclass(eq=False)
+@node
 class TypeDecl(Decl):
     name: Ident
     typ: TypeExpr | None  # None: an opaque type (definition modules only)
 
 
-@dataclass(eq=False)
+@node
 class VarDecl(Decl):
     names: list[Ident]
     typ: TypeExpr
 
 
-@dataclass(eq=False)
+@node
 class FormalParam(Node):
     names: list[Ident]
     is_var: bool
     typ: FormalType
 
 
-@dataclass(eq=False)
+@node
 class ProcHeading(Node):
     name: Ident
     params: list[FormalParam]
     result: QualIdent | None
 
 
-@dataclass(eq=False)
+@node
 class ProcDecl(Decl):
     heading: ProcHeading
     decls: list[Decl]
     body: list[Stmt] | None  # None when there is no BEGIN part
     end_name: Ident
     # Filled by the checker.
-    symbol: ProcSym | None = field(default=None, init=False, repr=False)
-    impl_type: ProcType | None = field(default=None, init=False, repr=False)
+    symbol: ProcSym | None = annotation()
+    impl_type: ProcType | None = annotation()
 
 
-@dataclass(eq=False)
+@node
 class ProcForward(Decl):
     """A bare procedure heading, as in a definition module."""
 
     heading: ProcHeading
 
 
-@dataclass(eq=False)
+@node
 class LocalModule(Decl):
     """``MODULE name; IMPORT ...; EXPORT [QUALIFIED] ...; decls BEGIN body END name`` inside a
     module or procedure: a wall around its declarations (PIM ch. 24)."""
@@ -430,7 +480,7 @@ class LocalModule(Decl):
 # ---------------------------------------------------------------- units
 
 
-@dataclass(eq=False)
+@node
 class Import(Node):
     """``FROM module IMPORT names;`` (module set) or ``IMPORT names;`` (module None)."""
 
@@ -438,7 +488,7 @@ class Import(Node):
     names: list[Ident]
 
 
-@dataclass(eq=False)
+@node
 class Module(Node):
     """``MODULE name; imports decls BEGIN body END name.``"""
 
@@ -450,7 +500,7 @@ class Module(Node):
     implementation: bool = False  # IMPLEMENTATION MODULE (the body of a definition module)
 
 
-@dataclass(eq=False)
+@node
 class DefinitionModule(Node):
     """``DEFINITION MODULE name; imports decls END name.`` -- also the interface text of native modules."""
 

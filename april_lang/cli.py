@@ -94,14 +94,18 @@ DESCRIPTIONS = {
 }
 
 
-def make_parser() -> Parser:
+def make_parser(only: str | None = None) -> Parser:
+    """The command line's parser; with ``only`` (a command's name), the parser of that command
+    alone: argparse takes a millisecond or two per command to build, which a start need not pay."""
     p = Parser(prog="april")
     sub = p.add_subparsers(dest="command", parser_class=Parser)
+    for name, add_options in COMMANDS.items():
+        if only not in COMMANDS or name == only:
+            add_options(sub.add_parser(name, description=DESCRIPTIONS[name]))
+    return p
 
-    def command(name: str) -> argparse.ArgumentParser:
-        return sub.add_parser(name, description=DESCRIPTIONS[name])
 
-    run = command("run")
+def add_run_options(run: argparse.ArgumentParser) -> None:
     run.add_argument("file", help="the program, NAME.april (or NAME.mod)")
     run.add_argument(
         "--trace", metavar="CSV", help="write the trace CSV, a row per control period (default: none)"
@@ -119,26 +123,30 @@ def make_parser() -> Parser:
     run.add_argument("--replay", metavar="HTML", help="write a web page that replays the run (default: none)")
     add_cell_options(run)
     add_include_option(run)
-    for name in ("check", "disasm"):
-        other = command(name)
-        other.add_argument("file", help="the program or module")
-        add_include_option(other)
-        if name == "disasm":
-            other.add_argument(
-                "--python",
-                action="store_true",
-                help="show the Python function the VM makes of each procedure",
-            )
-    repl = command("repl")
-    add_cell_options(repl)
-    add_include_option(repl)
-    # Editors' language clients add --stdio to say which transport they expect: the only one.
-    command("lsp").add_argument(
-        "--stdio", action="store_true", help="talk over standard input and output (the default)"
+
+
+def add_check_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("file", help="the program or module")
+    add_include_option(p)
+
+
+def add_disasm_options(p: argparse.ArgumentParser) -> None:
+    add_check_options(p)
+    p.add_argument(
+        "--python",
+        action="store_true",
+        help="show the Python function the VM makes of each procedure",
     )
-    add_test_options(command("test"))
-    add_sweep_options(command("sweep"))
-    return p
+
+
+def add_repl_options(p: argparse.ArgumentParser) -> None:
+    add_cell_options(p)
+    add_include_option(p)
+
+
+def add_lsp_options(p: argparse.ArgumentParser) -> None:
+    # Editors' language clients add --stdio to say which transport they expect: the only one.
+    p.add_argument("--stdio", action="store_true", help="talk over standard input and output (the default)")
 
 
 def add_sweep_options(p: argparse.ArgumentParser) -> None:
@@ -211,6 +219,18 @@ def add_cell_options(p: argparse.ArgumentParser) -> None:
         help="stop after N control periods (default: no limit)",
     )
     p.add_argument("--cell", metavar="TOML", default=None, help="a workcell file (default: the lab cell)")
+
+
+# The commands in the order `april -h` and argparse's messages list them, each with its options.
+COMMANDS = {
+    "run": add_run_options,
+    "check": add_check_options,
+    "disasm": add_disasm_options,
+    "repl": add_repl_options,
+    "lsp": add_lsp_options,
+    "test": add_test_options,
+    "sweep": add_sweep_options,
+}
 
 
 def check_cell_options(args: argparse.Namespace) -> None:
@@ -597,7 +617,7 @@ def main(
         if argv and argv[0] in ("-V", "--version"):
             out.write(f"april {version()}\n")
             return EXIT_OK
-        args = make_parser().parse_args(argv)
+        args = make_parser(argv[0] if argv else None).parse_args(argv)
         if args.command in (None, "repl"):
             return cmd_repl(args, out, err, stdin)
         if args.command == "run":

@@ -20,7 +20,6 @@ before the module is imported.
 
 from __future__ import annotations
 
-import dataclasses
 import os
 import re
 from dataclasses import dataclass, field
@@ -173,7 +172,7 @@ def nodes(root: A.Node) -> list[A.Node]:
         item = stack.pop()
         if isinstance(item, A.Node):
             found.append(item)
-            stack.extend(getattr(item, f.name) for f in dataclasses.fields(item) if f.name not in ANNOTATIONS)
+            stack.extend(getattr(item, name) for name in item.__match_args__ if name not in ANNOTATIONS)
         elif isinstance(item, list | tuple):
             stack.extend(item)
     return found

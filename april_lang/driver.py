@@ -200,6 +200,8 @@ def run_program(prog: Program, ctx: NativeContext, tick: Any = None) -> None:
 
 @dataclass
 class RunResult:
+    """What run_source gives: the exit status, the output and the error, if any."""
+
     status: int
     stdout: str
     stderr: str

@@ -22,6 +22,8 @@ EXIT_SAFETY = 4
 
 @dataclass
 class Diagnostic:
+    """A compile error: where (``pos``, in ``file`` when not the program's) and what."""
+
     pos: Pos
     message: str
     # Set when the fault is in another file than the one compiled (an imported module):

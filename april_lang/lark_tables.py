@@ -23,7 +23,7 @@ from pathlib import Path
 from types import SimpleNamespace
 from typing import Any
 
-LARK_VERSIONS = ">=1.2,<1.4"  # as in pyproject.toml's dependencies
+LARK_VERSIONS = ">=1.1.9,<1.4"  # tried: 1.1.9, 1.2.2, 1.3.1; pyproject.toml requires the same
 GRAMMAR = Path(__file__).parent / "grammar" / "modula2.lark"
 TABLES = Path(__file__).parent / "grammar" / "tables.py"
 STARTS = ("module", "definition", "repl")

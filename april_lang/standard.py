@@ -34,6 +34,8 @@ StdCall = A.Call | A.ProcCall
 
 @dataclass(frozen=True)
 class Standard:
+    """One standard procedure (see the module's docstring)."""
+
     name: str
     args: tuple[int, int]  # the fewest and the most arguments
     function: bool  # returns a value; else a proper procedure

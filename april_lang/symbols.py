@@ -11,23 +11,31 @@ from april_lang.types import ProcType, Type
 
 @dataclass(eq=False)
 class Symbol:
+    """What a declared name denotes; ``pos`` where it is declared (None: built in)."""
+
     name: str
     pos: Pos | None
 
 
 @dataclass(eq=False)
 class ConstSym(Symbol):
+    """A constant: its type and its value (as the compiler emits it)."""
+
     type: Type
     value: Any
 
 
 @dataclass(eq=False)
 class TypeSym(Symbol):
+    """A type name."""
+
     type: Type
 
 
 @dataclass(eq=False)
 class VarSym(Symbol):
+    """A variable or a parameter, in the frame of its module or procedure."""
+
     type: Type
     level: int  # 0: module (global) variable; n: a local of a procedure at nesting depth n
     index: int  # slot in its frame
@@ -42,6 +50,8 @@ class VarSym(Symbol):
 
 @dataclass(eq=False)
 class ProcSym(Symbol):
+    """A procedure: declared in the program, in a user module or a native module."""
+
     type: ProcType
     level: int  # nesting depth of its body: 1 for procedures declared in the module
     qualname: str = ""
@@ -68,6 +78,8 @@ class ModuleSym(Symbol):
 
 @dataclass(eq=False)
 class Scope:
+    """The names declared in a module or a procedure; ``parent`` is the scope around it."""
+
     owner: str
     level: int
     parent: Scope | None = None

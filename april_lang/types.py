@@ -15,6 +15,8 @@ CARD_MAX = 2**32 - 1
 
 @dataclass(eq=False)
 class Type:
+    """A type; ``name`` is empty for a type that no declaration names."""
+
     name: str = ""
 
     def __str__(self) -> str:
@@ -33,6 +35,8 @@ class Basic(Type):
 
 @dataclass(eq=False)
 class Enum(Type):
+    """An enumeration ``(a, b, c)``: its values' names, in order (BOOLEAN is one)."""
+
     values: list[str] = field(default_factory=list)
 
     def describe(self) -> str:
@@ -41,6 +45,8 @@ class Enum(Type):
 
 @dataclass(eq=False)
 class Subrange(Type):
+    """``[lo..hi]`` of a base type (a whole-number type, CHAR or an enumeration)."""
+
     base: Type | None = None
     lo: int = 0
     hi: int = 0
@@ -51,6 +57,8 @@ class Subrange(Type):
 
 @dataclass(eq=False)
 class Array(Type):
+    """``ARRAY index OF elem``: ``length`` elements, the first at index ``lo``."""
+
     index: Type | None = None  # an ordinal type (subrange, enum, CHAR, BOOLEAN)
     elem: Type | None = None
     lo: int = 0
@@ -62,6 +70,8 @@ class Array(Type):
 
 @dataclass(eq=False)
 class OpenArray(Type):
+    """``ARRAY OF elem``, the type of an open array parameter."""
+
     elem: Type | None = None
 
     def describe(self) -> str:
@@ -70,6 +80,8 @@ class OpenArray(Type):
 
 @dataclass(eq=False)
 class RecordField:
+    """A field of a record: its type and its place among the record's fields."""
+
     name: str
     type: Type
     index: int
@@ -77,6 +89,8 @@ class RecordField:
 
 @dataclass(eq=False)
 class Record(Type):
+    """``RECORD ... END``: its fields by name, in order (variant parts flattened)."""
+
     fields: dict[str, RecordField] = field(default_factory=dict)
 
     def describe(self) -> str:
@@ -85,6 +99,8 @@ class Record(Type):
 
 @dataclass(eq=False)
 class SetType(Type):
+    """``SET OF base`` (BITSET: base None) over the values ``lo..hi`` of its base."""
+
     base: Type | None = None
     lo: int = 0
     hi: int = 31
@@ -95,6 +111,8 @@ class SetType(Type):
 
 @dataclass(eq=False)
 class Pointer(Type):
+    """``POINTER TO target`` (target None until a forward reference is resolved)."""
+
     target: Type | None = None
 
     def describe(self) -> str:
@@ -103,12 +121,16 @@ class Pointer(Type):
 
 @dataclass
 class Param:
+    """A formal parameter of a procedure type: VAR or value, and its type."""
+
     is_var: bool
     type: Type
 
 
 @dataclass(eq=False)
 class ProcType(Type):
+    """``PROCEDURE (params): result``; result None for a proper procedure."""
+
     params: list[Param] = field(default_factory=list)
     result: Type | None = None
 
