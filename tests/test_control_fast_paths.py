@@ -73,3 +73,53 @@ def test_the_force_sensor_draws_its_noise_as_one_draw_per_read_would():
     plain = np.random.default_rng(5)
     for _ in range(NOISE_BLOCK + 10):  # across a block's end
         assert sensor._gauge_noise().tolist() == plain.normal(0.0, sensor._noise_counts, 6).tolist()
+
+
+def test_the_trace_writes_its_rows_in_batches_as_it_would_one_by_one(tmp_path):
+    """Rows across batch boundaries, a status and a stop set on the last row written, a flush in
+    the middle: each line as the contract's row, formatted alone."""
+    from april_lang.runtime.trace import COLUMNS, ROWS_PER_WRITE, Trace
+    from april_lang.runtime.values import Force
+
+    path = tmp_path / "t.csv"
+    trace = Trace(str(path))
+    trace.setpoint = Force((0.0, 0.0, 5.0, 0.0, 0.0, 0.0))
+    trace.controlled = np.array([False, False, True, False, False, False])
+    rng = np.random.default_rng(2)
+    expected = []
+    for k in range(2 * ROWS_PER_WRITE + 7):
+        t, pose, wrench, q = 0.001 * k, rng.normal(size=6) * 100, rng.normal(size=6), rng.normal(size=6) * 90
+        ir = None if k % 3 else np.array([12.5, 1.0e6, 3.0, 40.0, 1.0e6, 7.25])
+        trace.row(t, tuple(pose.tolist()), wrench, ir, None if k % 5 else 250.0, "CompMove", 41, "", q)
+        status = stop = ""
+        if k % 100 == 99:
+            status, stop = "EndReached", "Unstable: fz oscillates, 3 Hz"
+            trace.mark_status(status)
+            trace.mark_stop(stop)
+        if k == ROWS_PER_WRITE + 3:
+            trace.flush()
+        cells = [f"{t:.4f}"] + [f"{v:.3f}" for v in pose] + [f"{v:.3f}" for v in wrench[:3]]
+        cells += [f"{v:.4f}" for v in wrench[3:]]
+        cells += [""] * 6 if ir is None else ["" if d >= 1.0e6 else f"{d:.3f}" for d in ir]
+        cells += ["" if k % 5 else "250.000", "CompMove", "41", status] + [f"{v:.3f}" for v in q]
+        cells += ["0.000", "0.000", "5.000", "0.000", "0.000", "0.000"] + [""] * 6  # the setpoint
+        cells += ["fz", stop.replace(",", ";")]
+        expected.append(",".join(cells))
+    trace.close()
+    lines = path.read_text().splitlines()
+    assert lines[0] == ",".join(COLUMNS)
+    assert lines[1:] == expected
+
+
+def test_the_law_gives_what_its_numpy_form_gives():
+    """damping.force_correction works Fd − Fc in plain floats: the same floats as numpy's."""
+    from april_lang.runtime import damping
+
+    rng = np.random.default_rng(4)
+    for _ in range(200):
+        gain = rng.normal(size=(6, 6))
+        setpoint = rng.normal(size=6) * 5
+        setpoint[rng.random(6) < 0.3] = np.nan
+        measured = rng.normal(size=6) * 5
+        error = np.where(np.isnan(setpoint), 0.0, setpoint - measured)
+        assert damping.force_correction(gain, setpoint, measured.tolist()) == (gain @ error).tolist()

@@ -16,6 +16,8 @@ tangent feed-forward, is tangent_feedforward below (docs/control.md).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from april_lang.runtime.values import NO_ECHO
@@ -69,9 +71,10 @@ def compliant_axes(matrix: np.ndarray, setpoint: np.ndarray) -> np.ndarray:
 
 def force_correction(gain: np.ndarray, setpoint: np.ndarray, measured) -> list[float]:
     """ΔẊc = K·(Fd − Fc), Und components of Fd left out (as `masked` leaves them: a zero
-    column of K and a zero in Fd; an unmasked K and Fd work too)."""
-    error = np.where(np.isnan(setpoint), 0.0, setpoint - np.asarray(measured, dtype=float))
-    return (gain @ error).tolist()
+    column of K and a zero in Fd; an unmasked K and Fd work too). The error Fd − Fc in plain
+    floats (six subtractions: numpy's calls would cost more than they do), the product K·e in numpy."""
+    error = [0.0 if math.isnan(fd) else fd - fc for fd, fc in zip(setpoint.tolist(), measured, strict=True)]
+    return (gain @ np.array(error)).tolist()
 
 
 def proximity_correction(

@@ -63,7 +63,7 @@ class StabilityGuard:
         self.period = period
         self.length = max(MIN_PERIODS, int(round(WINDOW / period)))
         self.floor = [max(MIN_AMPLITUDE, SETPOINT_FRACTION * abs(setpoint[a])) for a in axes]
-        self.history = [deque(maxlen=self.length) for _ in axes]
+        self.history: list[deque[float]] = [deque(maxlen=self.length) for _ in axes]
         self.ranges = [WindowRange(self.length) for _ in axes]
         self.breaks: deque[float] = deque()
         self.time = 0.0
