@@ -48,6 +48,9 @@ class StatusLine:
         self.robot_of = robot_of
         self.lock = threading.Lock()
         self.shown = False
+        # whether the terminal's cursor is at the start of a line: the line is drawn only there, so
+        # that it never erases a line the program has begun (WriteString without WriteLn yet)
+        self.at_line_start = True
         self.stopped = threading.Event()
         self.thread: threading.Thread | None = None
         self.moving_since: float | None = None  # wall-clock time the current motion was first seen
@@ -68,17 +71,21 @@ class StatusLine:
 
     def run(self) -> None:
         while not self.stopped.wait(REFRESH):
-            try:
-                text = self.describe(time.monotonic())
-            except Exception:  # noqa: BLE001 -- a line that cannot be made is not shown
-                text = None
-            with self.lock:
-                if self.stopped.is_set():
-                    return
-                if text is None:
-                    self.clear_locked()
-                else:
-                    self.draw_locked(text)
+            self.refresh(time.monotonic())
+
+    def refresh(self, now: float) -> None:
+        """Draw the line for now, or clear it when there is nothing to show."""
+        try:
+            text = self.describe(now)
+        except Exception:  # noqa: BLE001 -- a line that cannot be made is not shown
+            text = None
+        with self.lock:
+            if self.stopped.is_set():
+                return
+            if text is None or not self.at_line_start:
+                self.clear_locked()
+            else:
+                self.draw_locked(text)
 
     def describe(self, now: float) -> str | None:
         """The line for now, or None when nothing is moving (or not for long yet)."""
@@ -149,7 +156,9 @@ class Cleared:
             return 0
         with self.line.lock:
             self.line.before_output()
-            return self.stream.write(text)
+            written = self.stream.write(text)
+            self.line.at_line_start = text.endswith("\n")
+            return written
 
     def flush(self) -> None:
         self.stream.flush()

@@ -541,3 +541,53 @@ def test_the_language_server_shows_the_checkers_warnings_as_warnings(tmp_path: P
         (7, 5, 2),
     ]
     assert found[0].message.startswith("x = Und is always FALSE")
+
+
+class FakeBackend:
+    def __init__(self) -> None:
+        self.t = 0.0
+
+    def time(self) -> float:
+        return self.t
+
+
+class FakeRobot:
+    """What the status line reads of a Robot (its plain attributes), for the drawing rules."""
+
+    def __init__(self) -> None:
+        from types import SimpleNamespace
+
+        self.motion = SimpleNamespace(name="MoveS")
+        self.source_line = 7
+        self.prev_force = [0.04, -0.04, 4.06, 0.0, 0.0, 0.0]
+        self.backend = FakeBackend()
+
+
+def test_the_status_line_never_erases_a_line_the_program_has_begun() -> None:
+    """The line is drawn only at the start of a terminal line: after WriteString without WriteLn
+    it waits for the newline; any output clears it first."""
+    import io
+
+    from april_lang.status_line import CLEAR, FIRST_AFTER, Cleared, StatusLine
+
+    terminal = io.StringIO()
+    robot = FakeRobot()
+    line = StatusLine(terminal, lambda: robot)
+    out = Cleared(terminal, line)
+    line.refresh(0.0)
+    assert terminal.getvalue() == ""  # not before the motion has run FIRST_AFTER
+    robot.backend.t = 2.0
+    line.refresh(FIRST_AFTER + 0.5)
+    assert terminal.getvalue() == CLEAR + "MoveS  line 7  t 2.00 s  2x real time  f 0.0 0.0 4.1 N"
+    out.write("working: ")
+    assert terminal.getvalue().endswith(" N" + CLEAR + "working: ")  # cleared, then the output
+    line.refresh(FIRST_AFTER + 0.75)
+    assert terminal.getvalue().endswith("working: ")  # the begun line is left alone
+    out.write("done\n")
+    robot.backend.t = 3.0
+    line.refresh(FIRST_AFTER + 1.0)
+    assert terminal.getvalue().endswith(
+        "working: done\n" + CLEAR + "MoveS  line 7  t 3.00 s  2x real time  f 0.0 0.0 4.1 N"
+    )
+    line.stop()
+    assert terminal.getvalue().endswith(" N" + CLEAR)
