@@ -27,8 +27,8 @@ from april_lang.errors import (
 )
 
 USAGE = """usage: april run FILE [--trace CSV] [--plot PNG] [--replay HTML] [--snapshot PNG] [--gui]
-                          [--period MS] [--seed N] [--max-steps N] [--cell TOML] [--set NAME=VALUE ...]
-                          [-I DIR]...
+                          [--period MS] [--seed N] [--max-steps N] [--max-instructions N] [--cell TOML]
+                          [--set NAME=VALUE ...] [-I DIR]...
        april check FILE [-I DIR]...     (FILE may be a definition module, Name.def)
        april disasm FILE [--python] [-I DIR]...
        april repl [--gui] [--period MS] [--seed N] [--max-steps N] [--cell TOML] [-I DIR]...
@@ -121,6 +121,10 @@ def add_run_options(run: argparse.ArgumentParser) -> None:
         help="a number Params.Param(NAME) reads; repeatable (default: none)",
     )  # fmt: skip
     run.add_argument("--replay", metavar="HTML", help="write a web page that replays the run (default: none)")
+    run.add_argument(
+        "--max-instructions", metavar="N", type=int, default=None,
+        help="stop after about N bytecode instructions (default: no limit)",
+    )  # fmt: skip
     add_cell_options(run)
     add_include_option(run)
 
@@ -325,6 +329,9 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO, stdin: TextIO) -
         replay=args.replay, program=args.file,
     )  # fmt: skip
     options.params = parse_params(args.params)
+    if args.max_instructions is not None and args.max_instructions < 1:
+        raise UsageError(f"--max-instructions must be a positive number, found {args.max_instructions}")
+    options.max_instructions = args.max_instructions
     if args.gui:
         out = stdout_apart_from_pybullet(out)
     live = live_status_line(err)  # on a terminal: the line, and both streams clearing it first

@@ -64,11 +64,14 @@ def disassemble_program(prog: Program) -> str:
 def translation_of(prog: Program, index: int) -> str:
     """The Python function the VM makes of code object index, each line marked with the APRIL
     position it comes from (where that changes), under the APRIL source line."""
+    from april_lang.vm import body_private_globals
     from april_lang.vm.translator import Translator
 
     code = prog.codes[index]
     lines = prog.source_of(code).splitlines()
-    tr = Translator(prog, index, f"<april {code.name}>")
+    tr = Translator(
+        prog, index, f"<april {code.name}>", body_private_globals(prog) if index == 0 else frozenset()
+    )
     generated = tr.translate().splitlines()
     out = [header(prog, index)]
     last: Pos | None = None

@@ -42,6 +42,7 @@ class RunOptions:
     period_ms: int = 28  # whole ms: the cell steps in 1 ms ticks
     seed: int = 0
     max_steps: int | None = None
+    max_instructions: int | None = None  # --max-instructions N: a bound on computation (vm/)
     cell: str | None = None  # the workcell file (--cell); None: the lab cell
     params: dict[str, float] = field(default_factory=dict)  # --set NAME=VALUE, read by Params.Param
     replay: str | None = None  # --replay HTML

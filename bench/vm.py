@@ -1,19 +1,25 @@
 """VM benchmark: the same compute work written once in APRIL (bench/vm/NAME.april) and once in
-plain Python (bench/vm/NAME.py), each timed as a whole process in the same run, best of 3.
+plain Python (bench/vm/NAME.py, the same algorithm), timed in the same run, best of 3.
 
     .venv/bin/python bench/vm.py [--repeat 3] [NAME ...]
 
-Prints, per program, the best wall time of `april run NAME.april` and of `python NAME.py` (the
-same interpreter that runs april, so the ratio measures the VM, not a Python version) and their
-ratio; then the geometric mean of the ratios against the bar (<= 20x). Then start-up: the wall
-time of `april run programs/hello.april` against `python -c pass` and against gm2 compiling and
-running the same program (skipped with a message when gm2 is not installed).
+Prints, per program, two measurements and their ratios april/CPython:
+  - whole process: the wall time of `april run NAME.april` against `python NAME.py` (the same
+    interpreter that runs april, so the ratio measures april, not a Python version); start-up
+    (imports, parse, check, compile) is in it;
+  - VM execution: in this process, the time of running the loaded program (Machine.run, after the
+    translation) against exec of the twin's compiled code: what the VM itself costs.
+then the geometric means against the bar (<= 1.5x), and start-up: the wall time of `april run
+programs/hello.april` against `python -c pass` and against gm2 compiling and running the same
+program (skipped with a message when gm2 is not installed).
 Both versions of each program must print the same result, or the benchmark stops with an error.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import io
 import math
 import shutil
 import subprocess
@@ -25,7 +31,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 SUITE = REPO / "bench" / "vm"
 HELLO = REPO / "programs" / "hello.april"
-BAR = 20.0
+BAR = 1.5
 
 
 def april_command() -> list[str]:
@@ -47,18 +53,54 @@ def best_of(cmd: list[str], repeat: int, cwd: Path = REPO) -> tuple[float, str]:
     return min(t for t, _ in runs), runs[0][1]
 
 
-def compute_suite(names: list[str], repeat: int) -> list[float]:
-    print(f"{'program':<10} {'april s':>9} {'CPython s':>10} {'ratio':>7}   result")
-    ratios = []
+def vm_execution(name: str, repeat: int) -> tuple[float, float, str, str]:
+    """In this process: the best time of the loaded APRIL program's run and of the twin's exec."""
+    from april_lang.driver import Output, RunOptions, compile_source, make_context
+    from april_lang.vm import Machine
+
+    path = SUITE / f"{name}.april"
+    april_t, python_t = math.inf, math.inf
+    april_out = python_out = ""
+    for _ in range(repeat):
+        buffer = io.StringIO()
+        output = Output(buffer)
+        prog = compile_source(path.read_text(), str(path))
+        machine = Machine(prog, make_context(output, io.StringIO(), RunOptions(), None, str(path)))
+        start = time.perf_counter()
+        machine.run()
+        april_t = min(april_t, time.perf_counter() - start)
+        output.flush()
+        april_out = buffer.getvalue()
+        twin = compile((SUITE / f"{name}.py").read_text(), str(SUITE / f"{name}.py"), "exec")
+        printed = io.StringIO()
+        with contextlib.redirect_stdout(printed):
+            start = time.perf_counter()
+            exec(twin, {"__name__": "__main__"})
+            python_t = min(python_t, time.perf_counter() - start)
+        python_out = printed.getvalue()
+    return april_t, python_t, april_out, python_out
+
+
+def compute_suite(names: list[str], repeat: int) -> tuple[list[float], list[float]]:
+    print(f"{'':<10} {'whole process':^29}   {'VM execution':^29}")
+    head = f"{'april s':>9} {'CPython s':>10} {'ratio':>7}"
+    print(f"{'program':<10} {head}   {head}   result")
+    whole, execution = [], []
     for name in names:
         april_t, april_out = best_of([*april_command(), str(SUITE / f"{name}.april")], repeat)
         python_t, python_out = best_of([sys.executable, str(SUITE / f"{name}.py")], repeat)
         if april_out.split() != python_out.split():
             raise SystemExit(f"{name}: april printed {april_out!r} but Python printed {python_out!r}")
-        ratio = april_t / python_t
-        ratios.append(ratio)
-        print(f"{name:<10} {april_t:9.3f} {python_t:10.3f} {ratio:6.2f}x   {april_out.strip()}")
-    return ratios
+        vm_t, twin_t, vm_out, twin_out = vm_execution(name, repeat)
+        if vm_out.split() != twin_out.split() or vm_out.split() != april_out.split():
+            raise SystemExit(f"{name}: in-process runs printed {vm_out!r} and {twin_out!r}")
+        whole.append(april_t / python_t)
+        execution.append(vm_t / twin_t)
+        print(
+            f"{name:<10} {april_t:9.3f} {python_t:10.3f} {whole[-1]:6.2f}x   "
+            f"{vm_t:9.3f} {twin_t:10.3f} {execution[-1]:6.2f}x   {april_out.strip()}"
+        )
+    return whole, execution
 
 
 def geometric_mean(values: list[float]) -> float:
@@ -98,10 +140,12 @@ def main() -> None:
     parser.add_argument("names", nargs="*", help="programs of bench/vm (default: all)")
     args = parser.parse_args()
     names = args.names or sorted(p.stem for p in SUITE.glob("*.april"))
-    ratios = compute_suite(names, args.repeat)
-    mean = geometric_mean(ratios)
-    verdict = "meets" if mean <= BAR else "MISSES"
-    print(f"\ngeometric mean april/CPython: {mean:.2f}x ({verdict} the bar of {BAR:.0f}x)")
+    whole, execution = compute_suite(names, args.repeat)
+    print()
+    for what, ratios in (("whole process", whole), ("VM execution", execution)):
+        mean = geometric_mean(ratios)
+        verdict = "meets" if mean <= BAR else "MISSES"
+        print(f"geometric mean april/CPython, {what}: {mean:.2f}x ({verdict} the bar of {BAR}x)")
     startup(args.repeat)
 
 

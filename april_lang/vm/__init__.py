@@ -99,27 +99,10 @@ class LoadedCode:
     file: str | None = None  # an imported module's file (None: the program's)
     source: str = ""
     is_body: bool = False
+    continues: bool = False  # a later part of a long function: its caller is the same APRIL call
 
 
 _loaded: dict[str, LoadedCode] = {}
-
-
-def guard_native(nat: Any) -> Callable[..., Any]:
-    """A native procedure that first refuses an argument with no value: a variable of a library
-    type (FRAME, FORCE, ENDCOND, ...) used before anything was assigned to it holds None."""
-    impl = nat.impl
-
-    def call(ctx: NativeContext, *args: Any) -> Any:
-        for i, arg in enumerate(args):
-            if arg is None:
-                from april_lang.runtime.errors import RuntimeFault
-
-                raise RuntimeFault(
-                    f"argument {i + 1} of {nat.name} has no value: a variable used before it was assigned"
-                )
-        return impl(ctx, *args)
-
-    return call
 
 
 class Machine:
@@ -132,13 +115,20 @@ class Machine:
         self.namespace: dict[str, Any] = dict(HELPERS)
         self.namespace.update(K=prog.constants, ctx=ctx, GLOBALS=self.globals)
         self.sources: dict[int, str] = {}
+        self.body_private = body_private_globals(prog)
+        # --max-instructions: the instructions left to run (charged by generated code)
+        self.max_instructions: int | None = getattr(ctx.options, "max_instructions", None)
+        if self.max_instructions is not None:
+            limit = self.max_instructions
+            self.namespace["B"] = [limit]
+            self.namespace["f_budget"] = lambda: fail_budget(limit)
         self.sync()
 
     def sync(self) -> None:
         """Take in what the program gained since the last call (the REPL compiles piece by piece)."""
         prog = self.prog
         for i, nat in enumerate(prog.natives):
-            self.namespace[f"N{i}"] = guard_native(nat)
+            self.namespace[f"N{i}"] = nat.impl
         for i, (_, _, getter) in enumerate(prog.native_vars):
             self.namespace[f"NV{i}"] = getter
         first = len(self.globals)
@@ -162,13 +152,16 @@ class Machine:
     def load(self, index: int) -> None:
         code = self.prog.codes[index]
         filename = f"<april {self.prog.filename}:{code.name}#{index}:{id(self)}>"
-        tr = Translator(self.prog, index, filename)
-        source = tr.translate()
-        self.sources[index] = source
-        _loaded[filename] = LoadedCode(
-            code.name, tr.positions, code.file, self.prog.source_of(code), code.is_body and index > 0
-        )
-        exec(compile(source, filename, "exec"), self.namespace)
+        private = self.body_private if index == 0 else frozenset()
+        tr = Translator(self.prog, index, filename, private, self.max_instructions is not None)
+        self.sources[index] = tr.translate()
+        for k, (source, positions) in enumerate(tr.parts):
+            # each part is compiled on its own, so that the host compiler's memory stays bounded
+            part = filename if k == 0 else f"{filename[:-1]}/{k}>"
+            _loaded[part] = LoadedCode(
+                code.name, positions, code.file, self.prog.source_of(code), code.is_body and index > 0, k > 0
+            )
+            exec(compile(source, part, "exec"), self.namespace)
 
     def entry(self) -> Callable[[], None]:
         return self.namespace["P0"]
@@ -177,6 +170,30 @@ class Machine:
         """Run the module body; a runtime error raises AprilRuntimeError (HALT just ends the run).
         tick is called about every 0.1 s from the waiting thread while the program runs."""
         run_guarded(self.entry(), self.prog.name, tick=tick)
+
+
+def fail_budget(limit: int) -> None:
+    raise VMFault(f"the run reached the --max-instructions limit of {limit} instructions")
+
+
+GLOBAL_ACCESS = {"LOAD_G", "STORE_G", "REF_G"}
+BODY_ACCESS = GLOBAL_ACCESS | {"LOAD_L", "STORE_L", "REF_L"}  # a module body's locals are globals
+
+
+def body_private_globals(prog: Program) -> frozenset[int]:
+    """The globals that only the program's body (code 0) uses, and never by reference (a VAR
+    argument): its translation may keep them in host locals. The REPL's code 0 is empty, and the
+    inputs that come later are other code objects, so a session gets none."""
+    if not prog.codes:
+        return frozenset()
+    body: set[int] = set()
+    shared: set[int] = set()
+    for index, code in enumerate(prog.codes):
+        access = BODY_ACCESS if code.level == 0 else GLOBAL_ACCESS
+        for op, a, _ in code.instrs:
+            if op in access:
+                (body if index == 0 and not op.startswith("REF") else shared).add(a)
+    return frozenset(body - shared)
 
 
 def call_chain(tb: TracebackType | None, body_name: str) -> list[tuple[LoadedCode, Pos]]:
@@ -188,6 +205,8 @@ def call_chain(tb: TracebackType | None, body_name: str) -> list[tuple[LoadedCod
         if info is not None:
             line = tb.tb_lineno - 1
             pos = info.positions[line] if 0 <= line < len(info.positions) else None
+            if info.continues and chain:
+                chain.pop()  # the part that called this one is the same APRIL call
             chain.append((info, pos or Pos(0, 0)))
         tb = tb.tb_next
     chain.reverse()

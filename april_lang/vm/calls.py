@@ -4,10 +4,13 @@ source position of the call, a procedure value is checked for NIL."""
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
 from april_lang.chunk import Code
 from april_lang.vm.emitter import Emitter
+
+NAMED_SLOT = re.compile(r"(g|v)(\d+)|G\[(\d+)\]|L\[(\d+)\]")
 
 
 class CallOps(Emitter):
@@ -38,12 +41,37 @@ class CallOps(Emitter):
 
     def op_CALL_NATIVE(self, a: int, b: int) -> None:
         args = self.call_args(b)
+        # A variable of a library type (FRAME, FORCE, ENDCOND, ...) holds None until something is
+        # assigned to it: the native procedure is not called with it.
+        for n, arg in enumerate(args):
+            if self.could_be_none(arg):
+                self.line(f"if {arg} is None: f_novalue({n + 1}, {self.prog.natives[a].name!r})")
         self.line(f"ctx.line = {self.pos.line}; ctx.col = {self.pos.col}")
         text = f"N{a}({', '.join(['ctx'] + args)})"
         if self.prog.natives[a].has_result:
             self.push(self.temp(text))
         else:
             self.line(text)
+
+    def could_be_none(self, e: str) -> bool:
+        """An argument that may be a variable with no value yet: not a literal, an operation's result,
+        nor a variable whose initial value is a number, a BOOLEAN, a CHAR or an array."""
+        if e in ("True", "False") or e[0].isdigit() or e.startswith(("(", "-", "[", "K[")):
+            return False
+        if e.startswith(("chr(", "to_str(", "float(", "int(", "abs(")):
+            return False
+        m = NAMED_SLOT.fullmatch(e)
+        if m is None:
+            return True
+        code = self.code
+        if m.group(1) == "v" and code.level > 0:
+            slot = int(m.group(2))
+            init = code.local_inits.get(slot) if slot >= len(code.params) else None
+        else:
+            slot = int(m.group(2) or m.group(3) or 0) if m.group(4) is None else int(m.group(4)) - 1
+            inits = self.prog.global_inits if m.group(4) is None or code.level == 0 else code.local_inits
+            init = inits.get(slot)
+        return init is None or init[1] is None
 
     def op_CALL_VALUE(self, a: int, b: int) -> None:
         args = self.call_args(a)

@@ -9,18 +9,25 @@ from __future__ import annotations
 
 from typing import Any
 
-from april_lang.vm.emitter import Emitter, is_atom
+from april_lang.vm.emitter import Emitter
 from april_lang.vm.support import RANGES
 
 
 class CheckOps(Emitter):
     """Checked arithmetic, indexing, dereferencing and range checks."""
 
-    def checked(self, expr: str, kind: str) -> None:
+    def checked(self, expr: str, kind: str, side: str = "both") -> None:
+        """The result in a temporary, checked against the kind's range; side "high" or "low" when
+        the result cannot leave it on the other side (its operands are in range)."""
         t = self.temp(expr)
-        if kind in RANGES:
+        if kind in RANGES and side != "none":
             lo, hi = RANGES[kind]
-            self.line(f"if not {lo} <= {t} <= {hi}: f_overflow({kind!r}, {t})")
+            if side == "high":
+                self.line(f"if {t} > {hi}: f_overflow({kind!r}, {t})")
+            elif side == "low":
+                self.line(f"if {t} < {lo}: f_overflow({kind!r}, {t})")
+            else:
+                self.line(f"if not {lo} <= {t} <= {hi}: f_overflow({kind!r}, {t})")
         self.push(t)
 
     def binop(self, sym: str, kind: str) -> None:
@@ -28,8 +35,24 @@ class CheckOps(Emitter):
         x = self.pop()
         if kind == "R":
             self.push(f"({x} {sym} {y})")
-        else:
-            self.checked(f"{x} {sym} {y}", kind)
+            return
+        # With a literal operand n >= 0: x + n >= x and x - n <= x; a CARDINAL times n stays >= 0.
+        side = "both"
+        if sym in "+-" and y.isdigit() and x in self.facts and kind in RANGES:
+            lo, hi = self.facts[x]
+            lo, hi = max(lo, RANGES[kind][0]), min(hi, RANGES[kind][1])  # x itself is in range
+            result = (lo + int(y), hi + int(y)) if sym == "+" else (lo - int(y), hi - int(y))
+            if RANGES[kind][0] <= result[0] and result[1] <= RANGES[kind][1]:
+                side = "none"  # the bounds known of x say it cannot overflow
+        if side == "none":
+            pass
+        elif sym == "+" and (y.isdigit() or x.isdigit()):
+            side = "high"
+        elif sym == "-" and y.isdigit():
+            side = "low"
+        elif sym == "*" and kind == "C" and (y.isdigit() or x.isdigit()):
+            side = "high"
+        self.checked(f"{x} {sym} {y}", kind, side)
 
     def op_ADD(self, a: str, b: Any) -> None:
         self.binop("+", a)
@@ -53,7 +76,7 @@ class CheckOps(Emitter):
         if positive:
             self.push(self.temp(f"{x} // {y}"))
         else:
-            x = x if is_atom(x) else self.temp(x)
+            x = x if self.atom(x) else self.temp(x)
             self.checked(f"{x} // {y} if {y} > 0 else m2_div({x}, {y})", a)
 
     def op_MOD(self, a: str, b: Any) -> None:
@@ -85,13 +108,16 @@ class CheckOps(Emitter):
         i = self.pop_atom()
         if i.lstrip("-").isdigit() and lo <= int(i) <= hi:
             return str(int(i) - lo)
-        self.line(f"if not {lo} <= {i} <= {hi}: f_index({i}, {lo}, {hi})")
+        known = self.facts.get(i)
+        if known is None or not lo <= known[0] <= known[1] <= hi:
+            self.line(f"if not {lo} <= {i} <= {hi}: f_index({i}, {lo}, {hi})")
         return i if lo == 0 else f"{i} - {lo}" if lo > 0 else f"{i} + {-lo}"
 
     def open_index(self) -> tuple[str, str]:
         i = self.pop_atom()
         arr = self.pop_atom()
-        self.line(f"if not 0 <= {i} < len({arr}): f_index({i}, 0, len({arr}) - 1)")
+        high = self.high(arr)
+        self.line(f"if not 0 <= {i} <= {high}: f_index({i}, 0, {high})")
         return arr, i
 
     def op_INDEX(self, a: int, b: int) -> None:
@@ -107,7 +133,7 @@ class CheckOps(Emitter):
         i = self.checked_index(a, b)
         arr = self.pop_atom()
         self.push(arr)
-        self.push(i if is_atom(i) else self.temp(i))
+        self.push(i if self.atom(i) else self.temp(i))
 
     def op_REF_INDEX_OPEN(self, a: Any, b: Any) -> None:
         arr, i = self.open_index()

@@ -35,8 +35,21 @@ def is_atom(e: str) -> bool:
 class Emitter:
     """Lines of one generated function, and the symbolic operand stack."""
 
-    def __init__(self, prog: Program, index: int, filename: str):
+    def __init__(
+        self,
+        prog: Program,
+        index: int,
+        filename: str,
+        private: frozenset[int] = frozenset(),
+        budget: bool = False,
+    ):
         self.prog = prog
+        # --max-instructions: each loop pass and each call charges its instructions to B[0]
+        self.budget = budget
+        # globals only this code uses, never by reference: held in host locals g<slot> (the
+        # program's body, whose variables are globals no procedure may touch)
+        self.private = private
+        self.private_used: set[int] = set()
         self.index = index
         self.code: Code = prog.codes[index]
         self.filename = filename
@@ -47,6 +60,36 @@ class Emitter:
         self.indent = 1
         self.pos: Pos = self.code.end_pos
         self.uses_g = False
+        # host locals no instruction of the code stores into (parameters that are never assigned,
+        # arrays and records passed by reference): as unchangeable as temporaries
+        stored = {a for op, a, _ in self.code.instrs if op in ("STORE_L", "REF_L")}
+        self.fixed = {f"v{slot}" for slot in range(self.code.nslots) if slot not in stored}
+        # open arrays passed in parameters: their HIGH, computed once on entry
+        self.highs = {
+            f"v{slot}": f"h{slot}"
+            for slot, kind in enumerate(self.code.params)
+            if kind in ("agg", "aggref") and f"v{slot}" in self.fixed and slot not in self.code.addressed
+        }
+        self.highs_used: set[str] = set()
+        # bounds known where the code being written runs: fixed host local -> (lowest, highest)
+        self.facts: dict[str, tuple[int, int]] = {}
+
+    def atom(self, e: str) -> bool:
+        """An entry of the symbolic stack that no store can change."""
+        return is_atom(e) or e in self.fixed
+
+    def high(self, arr: str) -> str:
+        """HIGH of an open array: a host local for a parameter, else from its length."""
+        if arr in self.highs:
+            self.highs_used.add(arr)
+            return self.highs[arr]
+        return f"(len({arr}) - 1)"
+
+    def charge(self, n: int) -> None:
+        """Count n instructions against --max-instructions (only written when it is given)."""
+        if self.budget:
+            self.line(f"B[0] -= {max(n, 1)}")
+            self.line("if B[0] < 0: f_budget()")
 
     def line(self, text: str) -> None:
         self.lines.append("    " * self.indent + text)
@@ -68,12 +111,12 @@ class Emitter:
 
     def pop_atom(self) -> str:
         e = self.stack.pop()
-        return e if is_atom(e) else self.temp(e)
+        return e if self.atom(e) else self.temp(e)
 
     def flush(self) -> None:
         """Evaluate pending loads now, before a statement that may store."""
         for i, e in enumerate(self.stack):
-            if not is_atom(e):
+            if not self.atom(e):
                 self.stack[i] = self.temp(e)
 
     def spill(self) -> None:
@@ -103,6 +146,9 @@ class Emitter:
 
     def glob(self, slot: int) -> str:
         self.uses_g = True
+        if slot in self.private:
+            self.private_used.add(slot)
+            return f"g{slot}"
         return f"G[{slot}]"
 
     def fresh(self, k: int) -> str:

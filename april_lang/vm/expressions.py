@@ -76,7 +76,7 @@ class ExpressionOps(Emitter):
         self.push(str(a))
 
     def op_HIGH(self, a: Any, b: Any) -> None:
-        self.push(f"(len({self.pop()}) - 1)")
+        self.push(self.high(self.pop()))
 
     def op_STR_ARG(self, a: int, b: Any) -> None:
         self.push(self.temp(f"str_list(K[{a}])"))

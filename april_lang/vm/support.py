@@ -57,6 +57,10 @@ def f_noreturn() -> None:
     raise VMFault("function ended without RETURN")
 
 
+def f_novalue(n: int, name: str) -> None:
+    raise VMFault(f"argument {n} of {name} has no value: a variable used before it was assigned")
+
+
 def f_halt() -> None:
     raise Halt()
 

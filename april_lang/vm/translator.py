@@ -12,15 +12,31 @@ calls.py; control flow (jumps, CASE, RETURN, HALT) is here.
 
 from __future__ import annotations
 
+import re
 from typing import Any
 
+from april_lang.ast import Pos
 from april_lang.opcodes import JUMPS, TERMINATORS
 from april_lang.vm.calls import CallOps
 from april_lang.vm.checks import CheckOps
-from april_lang.vm.emitter import is_atom
 from april_lang.vm.expressions import ExpressionOps
 from april_lang.vm.statements import StatementOps
+from april_lang.vm.structure import Flow, analyse
 from april_lang.vm.support import is_flat
+
+# A long body is written as several host functions of about this many lines, each ending in a tail
+# call of the next: the host compiler's memory grows with the size of one function (a 200,000-line
+# function takes it past 600 MB), so it stays bounded per part.
+PART_LINES = 2000
+MAX_LOOP_NESTING = 16  # the host allows 20 statically nested blocks
+MAX_INDENT = 80  # and 100 levels of indentation
+
+
+BOUND = re.compile(r"\((v\d+) (<|<=|>|>=|==|!=) (-?\d+)\)")
+
+
+class Unstructured(Exception):
+    """The flow does not fit nested if/while statements: the code is translated flat."""
 
 
 class Translator(ExpressionOps, CheckOps, StatementOps, CallOps):
@@ -42,21 +58,281 @@ class Translator(ExpressionOps, CheckOps, StatementOps, CallOps):
         self.reachable = self.reachable_blocks()
         self.multi = len(self.starts) > 1
         self.entry_depth: dict[int, int] = {0: 0}
-        self.regions = self.loop_regions()
+        self.structured = False
+        self.cuts: list[int] = []  # body lines where a new part starts (PART_LINES)
         body_start = len(self.lines)
-        if self.multi:
-            self.line("pc = 0")
-            self.line("while True:")
-            self.indent = 2
-        self.blocks(self.starts, None)
+        flow = analyse(code, self.starts, self.case_targets_of_blocks()) if self.multi else None
+        if flow is not None:
+            try:
+                self.structured_body(flow)
+            except (Unstructured, RecursionError):
+                del self.lines[body_start:], self.positions[body_start:]
+                self.entry_depth, self.indent, self.structured = {0: 0}, 1, False
+                self.cuts = []
+        if not self.structured:
+            self.flat_body()
         body = self.lines[body_start:]
         body_pos = self.positions[body_start:]
         self.lines, self.positions = self.lines[:body_start], self.positions[:body_start]
         self.indent = 1
         self.prologue()
-        self.lines += body
-        self.positions += body_pos
-        return "\n".join(self.lines) + "\n"
+        self.parts = self.split(body, body_pos)
+        self.lines = [line for text, _ in self.parts for line in text.splitlines()]
+        self.positions = [p for _, positions in self.parts for p in positions]
+        return "".join(text for text, _ in self.parts)
+
+    def split(self, body: list[str], body_pos: list[Pos | None]) -> list[tuple[str, list[Pos | None]]]:
+        """The function as host source, one (text, positions) per part: the whole function, or for a
+        long body, parts cut between top-level statements, each calling the next with the host
+        locals (the cuts are where nothing else is live: no stack entry, no pending block number)."""
+        head, head_pos = self.lines, self.positions
+        if not self.cuts:
+            lines = head + body
+            return [("\n".join(lines) + "\n", head_pos + body_pos)]
+        names = self.frame_names()
+        bounds = [0, *self.cuts, len(body)]
+        parts = []
+        for k in range(len(bounds) - 1):
+            lines = body[bounds[k] : bounds[k + 1]]
+            positions = body_pos[bounds[k] : bounds[k + 1]]
+            if k + 1 < len(bounds) - 1:
+                lines = lines + [f"    return {self.fname(self.index)}_{k + 1}({', '.join(names)})"]
+                positions = positions + [body_pos[bounds[k + 1]]]
+            if k == 0:
+                lines, positions = head + lines, head_pos + positions
+            else:
+                lines = [f"def {self.fname(self.index)}_{k}({', '.join(names)}):", *lines]
+                positions = [positions[0], *positions]
+            parts.append(("\n".join(lines) + "\n", positions))
+        return parts
+
+    def frame_names(self) -> list[str]:
+        """The host locals a part hands on to the next: parameters, the frame, locals, G and the
+        hoisted values (every local slot is given a value in the prologue of a split function)."""
+        code = self.code
+        names = ["S"] if code.level >= 2 else []
+        for slot, kind in enumerate(code.params):
+            names += [f"c{slot}", f"x{slot}"] if kind == "ref" else [f"v{slot}"]
+        names.append("G")
+        if code.level >= 1 and (code.addressed or code.has_nested):
+            names.append("L")
+        names += [f"g{slot}" for slot in sorted(self.private_used)]
+        names += [self.highs[arr] for arr in sorted(self.highs_used)]
+        if code.level >= 1:
+            names += [f"v{s}" for s in range(len(code.params), code.nslots) if s not in code.addressed]
+        return list(dict.fromkeys(names))
+
+    def flat_body(self) -> None:
+        """Every block behind a test of the block number pc, loops as nested ``while`` regions."""
+        self.regions = self.loop_regions()
+        if self.multi:
+            self.line("pc = 0")
+            self.line("while True:")
+            self.indent = 2
+        self.blocks(self.starts, None)
+
+    def case_targets_of_blocks(self) -> dict[int, list[int]]:
+        """Block -> the targets of the CASE_JUMP that ends it."""
+        out = {}
+        for n, b in enumerate(self.starts):
+            end = self.starts[n + 1] if n + 1 < len(self.starts) else len(self.code.instrs)
+            op, a, _ = self.code.instrs[end - 1]
+            if op == "CASE_JUMP":
+                out[b] = self.case_targets(a)
+        return out
+
+    # -------- structured translation: nested if/while (structure.py)
+
+    def structured_body(self, flow: Flow) -> None:
+        self.structured = True
+        self.flow = flow
+        self.loop_stack: list[int] = []  # headers of the enclosing while loops, innermost last
+        self.loop_exits: list[set[int]] = []  # the targets each leaves to with break
+        # header -> blocks dominated from inside its loop but outside it, written after its while
+        self.deferred: dict[int, list[int]] = {}
+        self.placed: set[int] = set()  # blocks with no successor written inline inside a loop
+        if self.tree(0):
+            raise Unstructured("control falls off the function")
+
+    def tree(self, x: int) -> set[int]:
+        """Write block x and the blocks it dominates; returns the blocks control may go on to
+        after the written code (with pc set to the one it goes to)."""
+        flow = self.flow
+        if x not in flow.loops:
+            return self.node_within(x, [c for c in flow.children[x] if flow.is_join(c)])
+        body = flow.loops[x]
+        if len(self.loop_stack) >= MAX_LOOP_NESTING:
+            raise Unstructured("loops nested too deep for the host")
+        self.pos = self.code.positions[x]
+        self.line("while True:")
+        self.indent += 1
+        self.loop_stack.append(x)
+        self.loop_exits.append(set())
+        fall = self.node_within(x, [c for c in flow.children[x] if c in body and flow.is_join(c)])
+        if any(t in body and t != x for t in fall):
+            raise Unstructured("a block of the loop is not placed")
+        out = fall - {x}  # falling off the body's end is back to the header: the while does it
+        if out:
+            self.line(f"if pc != {x}: break" if x in fall else "break")
+        exits = self.loop_exits.pop() | out
+        self.loop_stack.pop()
+        self.indent -= 1
+        after = [c for c in flow.children[x] if c not in body] + self.deferred.pop(x, [])
+        return self.sequence(exits, sorted(dict.fromkeys(after), key=flow.rpo.index))
+
+    def node_within(self, x: int, joins: list[int]) -> set[int]:
+        return self.sequence(self.block_code(x), joins)
+
+    def sequence(self, fall: set[int], joins: list[int]) -> set[int]:
+        """Write the joins (in reverse postorder) after code that goes on to the blocks fall: a join
+        is tested for (``if pc == j``) unless it is the only place control can go."""
+        joins = list(joins)
+        while joins:
+            y = joins.pop(0)
+            if y in self.placed:
+                continue
+            outer = next((h for h in self.loop_stack if y not in self.flow.loops[h]), None)
+            if outer is not None:
+                self.deferred.setdefault(outer, []).append(y)  # reached by break, after that loop
+                continue
+            if y not in fall:
+                raise Unstructured(f"block {y} is not reached where it is placed")
+            self.pos = self.code.positions[y]
+            if fall == {y} and not joins and y not in self.flow.loops:
+                if self.indent == 1 and not self.loop_stack and self.entry_depth.get(y, 0) == 0:
+                    if len(self.lines) - (self.cuts[-1] if self.cuts else 0) >= PART_LINES:
+                        self.cuts.append(len(self.lines))  # a new part of the function starts here
+                # the last join, and control can only go there: write it here and go on with its
+                # own joins (a long run of IF statements is a chain of joins: no recursion)
+                fall = self.block_code(y)
+                joins = [c for c in self.flow.children[y] if self.flow.is_join(c)]
+                continue
+            if fall == {y}:
+                fall = self.tree(y)
+                continue
+            self.line(f"if pc == {y}:")
+            self.indent += 1
+            fall = (fall - {y}) | self.tree(y)
+            self.indent -= 1
+        return fall
+
+    def block_code(self, x: int) -> set[int]:
+        flow = self.flow
+        if self.indent > MAX_INDENT:
+            raise Unstructured("nested too deep for the host")
+        self.stack = [f"s{i}" for i in range(self.entry_depth.get(x, 0))]
+        self.current = x
+        self.exit: tuple[Any, ...] | None = None
+        end = flow.end[x]
+        for i in range(x, end):
+            op, a, b = self.code.instrs[i]
+            self.pos = self.code.positions[i]
+            self.instr(i, op, a, b)
+        exit_, self.exit = self.exit, None
+        if exit_ is None:
+            if self.code.instrs[end - 1][0] in TERMINATORS:
+                return set()
+            if end >= len(self.code.instrs):
+                self.line("return")
+                return set()
+            self.spill()
+            self.entry_depth[end] = len(self.stack)
+            return self.branch(x, end)
+        if exit_[0] == "jump":
+            return self.branch(x, exit_[1])
+        if exit_[0] == "cond":
+            _, cond, yes, no = exit_
+            if yes == no:
+                return self.branch(x, yes)
+            self.line(f"if {cond}:")
+            self.indent += 1
+            fall = self.branch_knowing(x, yes, cond, True)
+            self.indent -= 1
+            if not fall:
+                # the if's branch never goes on (break, continue, return): no else needed
+                return self.branch_knowing(x, no, cond, False)
+            self.line("else:")
+            self.indent += 1
+            start = len(self.lines)
+            fall |= self.branch_knowing(x, no, cond, False)
+            self.indent -= 1
+            self.as_elif(start)
+            return fall
+        fall = set()
+        for n, t in enumerate(exit_[1]):
+            self.line(f"{'if' if n == 0 else 'elif'} pc == {t}:")
+            self.indent += 1
+            fall |= self.branch(x, t)
+            self.indent -= 1
+        return fall
+
+    def as_elif(self, start: int) -> None:
+        """``else:`` followed by nothing but one if statement becomes ``elif`` (an ELSIF chain stays
+        flat instead of nesting one level per arm)."""
+        inner = "    " * (self.indent + 1)
+        own = [i for i in range(start, len(self.lines)) if not self.lines[i].startswith(inner + " ")]
+        if not own or not self.lines[start].startswith(inner + "if "):
+            return
+        if any(not self.lines[i].startswith((inner + "elif ", inner + "else:")) for i in own[1:]):
+            return
+        del self.lines[start - 1], self.positions[start - 1]
+        for i in range(start - 1, len(self.lines)):
+            self.lines[i] = self.lines[i][4:]
+        head = self.lines[start - 1]
+        self.lines[start - 1] = head.replace("if ", "elif ", 1)
+
+    def branch_knowing(self, x: int, t: int, cond: str, holds: bool) -> set[int]:
+        """branch(x, t) where cond is known to hold (or not): a bound on a host local that no
+        instruction changes (``IF n < 2 THEN RETURN n END`` gives n >= 2 below), which lets the
+        checks of the code that only this branch reaches be left out (checks.py)."""
+        m = BOUND.fullmatch(cond)
+        if m is None or m.group(1) not in self.fixed:
+            return self.branch(x, t)
+        name, op, k = m.group(1), m.group(2), int(m.group(3))
+        if not holds:
+            op = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "==": "!=", "!=": "=="}[op]
+        lo, hi = self.facts.get(name, (-(2**63), 2**63))
+        lo, hi = {
+            "<": (lo, min(hi, k - 1)),
+            "<=": (lo, min(hi, k)),
+            ">": (max(lo, k + 1), hi),
+            ">=": (max(lo, k), hi),
+            "==": (max(lo, k), min(hi, k)),
+            "!=": (lo, hi),
+        }[op]
+        saved = dict(self.facts)
+        self.facts[name] = (lo, hi)
+        try:
+            return self.branch(x, t)
+        finally:
+            self.facts = saved
+
+    def branch(self, x: int, t: int) -> set[int]:
+        """Control goes from block x to block t."""
+        flow = self.flow
+        if not flow.is_join(t) and flow.idom[t] == x and not flow.succs[t]:
+            self.placed.add(t)
+            return self.tree(t)  # a block that ends the function (RETURN) is written where it is reached
+        if self.loop_stack:
+            inner = self.loop_stack[-1]
+            if t not in flow.loops[inner]:
+                if t in self.loop_stack:
+                    self.charge(flow.end[x] - t)  # back to the header of an outer loop
+                self.line(f"pc = {t}")
+                self.line("break")
+                self.loop_exits[-1].add(t)
+                if not flow.is_join(t):  # no join list holds it: written after the loop it leaves
+                    outer = next(h for h in self.loop_stack if t not in flow.loops[h])
+                    self.deferred.setdefault(outer, []).append(t)
+                return set()
+            if t == inner:
+                self.charge(flow.end[x] - t)
+                self.line("continue")
+                return set()
+        if not flow.is_join(t) and flow.idom[t] == x:
+            return self.tree(t)
+        self.line(f"pc = {t}")
+        return {t}
 
     def reachable_blocks(self) -> set[int]:
         """The blocks control can reach from the entry (code after a RETURN is not translated)."""
@@ -174,8 +450,13 @@ class Translator(ExpressionOps, CheckOps, StatementOps, CallOps):
     def goto(self, target: int) -> None:
         self.spill()
         self.entry_depth[target] = len(self.stack)
+        if self.structured:
+            self.exit = ("jump", target)
+            return
         self.line(f"pc = {target}")
         act = self.action(target)
+        if target <= self.at:
+            self.charge(self.at - target + 1)
         if act != "fall":
             self.line(act)
 
@@ -192,8 +473,15 @@ class Translator(ExpressionOps, CheckOps, StatementOps, CallOps):
                 args.append(f"v{slot}")
         self.lines.insert(0, f"def {self.fname(self.index)}({', '.join(args)}):")
         self.positions.insert(0, self.pos)
-        if self.uses_g or code.level == 0:
+        if code.level >= 1 and code.positions:
+            self.pos = code.positions[0]
+            self.charge(self.starts[1] if len(self.starts) > 1 else len(code.instrs))
+        if self.uses_g or code.level == 0 or self.cuts:
             self.line("G = GLOBALS")
+        for slot in sorted(self.private_used):
+            self.line(f"g{slot} = G[{slot}]")
+        for arr in sorted(self.highs_used):
+            self.line(f"{self.highs[arr]} = len({arr}) - 1")
         needs_frame = code.level >= 1 and (code.addressed or code.has_nested)
         if needs_frame:
             self.line(f"L = [{'S' if code.level >= 2 else 'None'}] + [None] * {code.nslots}")
@@ -216,6 +504,10 @@ class Translator(ExpressionOps, CheckOps, StatementOps, CallOps):
                 else:
                     value = repr(v)
                 self.line(f"{self.local(slot)} = {value}")
+            if self.cuts:  # every local is handed on to the next part: give the others a value too
+                for slot in range(len(code.params), code.nslots):
+                    if slot not in code.local_inits and slot not in code.addressed:
+                        self.line(f"v{slot} = None")
 
     def instr(self, i: int, op: str, a: Any, b: Any) -> None:
         self.at = i
@@ -229,10 +521,13 @@ class Translator(ExpressionOps, CheckOps, StatementOps, CallOps):
         """A conditional jump ends its block: to a when the condition holds, else to i + 1."""
         c = self.pop()
         if self.stack:
-            c = c if is_atom(c) else self.temp(c)
+            c = c if self.atom(c) else self.temp(c)
             self.spill()
         n = i + 1
         self.entry_depth[a] = self.entry_depth[n] = len(self.stack)
+        if self.structured:
+            self.exit = ("cond", c, n, a) if negate else ("cond", c, a, n)
+            return
         cond = f"not {c}" if negate else c
         act_a, act_n = self.action(a), self.action(n)
         if act_a == "fall" and act_n == "fall":
@@ -244,9 +539,13 @@ class Translator(ExpressionOps, CheckOps, StatementOps, CallOps):
         self.line(f"if {cond}:")
         self.indent += 1
         self.line(f"pc = {a}")
+        if a <= i:
+            self.charge(i - a + 1)
         self.line(act_a)
         self.indent -= 1
         self.line(f"pc = {n}")
+        if n <= i:
+            self.charge(i - n + 1)
         if act_n != "fall":
             self.line(act_n)
 
@@ -267,6 +566,9 @@ class Translator(ExpressionOps, CheckOps, StatementOps, CallOps):
         fallback = f"case_range(K[{a}][1], {v}, {default})" if ranges else str(default)
         self.line(f"if pc is None: pc = {fallback}")
         self.line(f"case_value = {v}")
+        if self.structured:
+            self.exit = ("case", list(dict.fromkeys(targets)))
+            return
         if any(self.action(t) != "fall" for t in targets):
             self.line("continue")
 

@@ -1,0 +1,114 @@
+"""The structured translation (nested if/while, april_lang/vm/structure.py) against the flat one
+(every block behind a test of the block number): the same output for control flow of every shape
+the compiler makes, and the flat one is still used where the structure does not fit the host."""
+
+from __future__ import annotations
+
+import pytest
+
+from april_lang.driver import run_source
+from april_lang.vm import translator
+
+HEAD = "MODULE T;\nFROM InOut IMPORT WriteInt, WriteLn, WriteString;\n"
+
+PROGRAMS = {
+    "exit from a while inside a loop": """
+VAR i, j, n: INTEGER;
+BEGIN
+  i := 0; n := 0;
+  LOOP
+    INC(i); j := 0;
+    WHILE j < 10 DO
+      INC(j); n := n + j;
+      IF n > 400 THEN EXIT END
+    END;
+    IF i > 100 THEN EXIT END
+  END;
+  WriteInt(i, 0); WriteInt(j, 4); WriteInt(n, 6); WriteLn
+END T.""",
+    "case in a repeat, and or conditions": """
+VAR i, a, b, c: INTEGER;
+BEGIN
+  i := 0; a := 0; b := 0; c := 0;
+  REPEAT
+    CASE i MOD 5 OF
+      0: INC(a) | 1, 2: INC(b); IF (i > 10) AND (i < 20) OR (i = 3) THEN INC(c) END
+    ELSE
+      IF NOT ((i > 30) OR (i MOD 3 = 0)) THEN DEC(c) END
+    END;
+    INC(i)
+  UNTIL (i > 50) AND (a > 3);
+  WriteInt(a, 0); WriteInt(b, 4); WriteInt(c, 4); WriteLn
+END T.""",
+    "return from nested loops, and recursion": """
+PROCEDURE Find(n: INTEGER): INTEGER;
+VAR i, j: INTEGER;
+BEGIN
+  FOR i := 1 TO n DO
+    FOR j := 1 TO n DO
+      IF i * j = n + 7 THEN RETURN i * 100 + j END
+    END
+  END;
+  RETURN -1
+END Find;
+PROCEDURE Ack(m, n: INTEGER): INTEGER;
+BEGIN
+  IF m = 0 THEN RETURN n + 1 ELSIF n = 0 THEN RETURN Ack(m - 1, 1) ELSE RETURN Ack(m - 1, Ack(m, n - 1)) END
+END Ack;
+BEGIN
+  WriteInt(Find(20), 0); WriteInt(Find(2), 6); WriteInt(Ack(2, 3), 4); WriteLn
+END T.""",
+    "boolean values from short circuits": """
+VAR i, n: INTEGER; p, q: BOOLEAN;
+BEGIN
+  n := 0;
+  FOR i := 0 TO 40 DO
+    p := (i MOD 2 = 0) AND (i MOD 3 = 0) OR (i = 7);
+    q := NOT p AND (i < 20) OR p AND (i > 30);
+    IF p THEN INC(n) END;
+    IF q THEN n := n + 100 END
+  END;
+  WriteInt(n, 0); WriteLn
+END T.""",
+    "a long elsif chain": "VAR i, n: INTEGER;\nBEGIN\n  n := 0;\n"
+    + "  FOR i := 0 TO 400 DO\n    IF i = 0 THEN n := n + 1\n"
+    + "".join(f"    ELSIF i = {k} THEN n := n + {k % 7}\n" for k in range(1, 300))
+    + "    ELSE n := n - 1 END\n  END;\n  WriteInt(n, 0); WriteLn\nEND T.",
+    "loops nested deeper than the host allows": "VAR "
+    + ", ".join(f"i{k}" for k in range(22))
+    + ", n: INTEGER;\nBEGIN\n  n := 0;\n"
+    + "".join(f"  FOR i{k} := 1 TO {2 if k < 3 else 1} DO\n" for k in range(22))
+    + "  INC(n)\n"
+    + "  END;\n" * 22
+    + "  WriteInt(n, 0); WriteLn\nEND T.",
+}
+
+
+def output(src: str) -> str:
+    r = run_source(HEAD + src + "\n", "t.mod")
+    assert r.status == 0, r.stderr
+    return r.stdout
+
+
+@pytest.mark.parametrize("name", list(PROGRAMS))
+def test_structured_and_flat_translations_agree(name, monkeypatch):
+    structured = output(PROGRAMS[name])
+    monkeypatch.setattr(translator, "analyse", lambda *args: None)
+    assert output(PROGRAMS[name]) == structured
+
+
+def test_the_expected_results():
+    assert output(PROGRAMS["exit from a while inside a loop"]) == "8   6   406\n"
+    assert output(PROGRAMS["return from nested loops, and recursion"]) == "309    -1   9\n"
+    assert output(PROGRAMS["loops nested deeper than the host allows"]) == "8\n"
+
+
+def test_structured_code_has_no_block_dispatch():
+    from april_lang.driver import compile_source
+    from april_lang.vm.translator import Translator
+
+    prog = compile_source(HEAD + PROGRAMS["return from nested loops, and recursion"] + "\n", "t.mod")
+    find = Translator(prog, 1, "t").translate()
+    assert find.count("while True:") == 2 and "pc ==" not in find
+    ack = Translator(prog, 2, "t").translate()
+    assert "while" not in ack and "pc" not in ack
