@@ -42,12 +42,12 @@ class RunOptions:
     period_ms: int = 28  # whole ms: the cell steps in 1 ms ticks
     seed: int = 0
     max_steps: int | None = None
-    max_instructions: int | None = None  # --max-instructions N: a bound on computation (vm/)
     cell: str | None = None  # the workcell file (--cell); None: the lab cell
     params: dict[str, float] = field(default_factory=dict)  # --set NAME=VALUE, read by Params.Param
     replay: str | None = None  # --replay HTML
     program: str = ""  # the program's file name, for the plot's title and the replay's source lines
     includes: list[str] = field(default_factory=list)  # -I DIR: more folders for user modules
+    max_instructions: int | None = None  # --max-instructions N: a bound on computation (vm/)
 
 
 def parse(source: str, filename: str) -> Any:

@@ -112,3 +112,32 @@ def test_structured_code_has_no_block_dispatch():
     assert find.count("while True:") == 2 and "pc ==" not in find
     ack = Translator(prog, 2, "t").translate()
     assert "while" not in ack and "pc" not in ack
+
+
+@pytest.mark.parametrize(
+    "body, line, message",
+    [
+        ("FOR i := 1 TO 11 DO a[i] := i END", 1, "array index 11 is out of range [1..10]"),
+        ("FOR i := 10 TO 0 BY -1 DO a[i] := i END", 1, "array index 0 is out of range [1..10]"),
+        ("FOR i := 1 TO 10 DO i := i * 3; a[i] := i END", 1, "array index 12 is out of range [1..10]"),
+        ("n := 12; FOR i := 1 TO n DO a[i] := i END", 1, "array index 11 is out of range [1..10]"),
+        ("FOR i := 1 TO 10 DO a[i + 1] := i END", 1, "array index 11 is out of range [1..10]"),
+        ("FOR i := 2147483640 TO 2147483647 DO n := i + 1 END", 1, "INTEGER overflow (result 2147483648)"),
+    ],
+)
+def test_what_the_loops_tell_leaves_the_checks_that_can_fail(body, line, message):
+    """A FOR counter is known to stay between its start and its limit in the body, so the checks
+    it makes needless are left out; the ones that can still fail stay (each with its position)."""
+    src = f"{HEAD}VAR a: ARRAY [1..10] OF INTEGER; i, n: INTEGER;\nBEGIN\n  {body}\nEND T.\n"
+    r = run_source(src, "t.mod")
+    assert r.status == 3 and f"t.mod:{line + 4}:" in r.stderr and message in r.stderr, r.stderr
+
+
+def test_a_counter_in_range_needs_no_index_check():
+    from april_lang.driver import compile_source
+    from april_lang.vm.translator import Translator
+
+    body = "FOR i := 1 TO 10 DO a[i] := i END"
+    src = f"{HEAD}VAR a: ARRAY [1..10] OF INTEGER; i: INTEGER;\nBEGIN\n  {body}\nEND T.\n"
+    source = Translator(compile_source(src, "t.mod"), 0, "t", frozenset({0, 1, 2})).translate()
+    assert "f_index" not in source and "while True:" in source

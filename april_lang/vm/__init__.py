@@ -119,9 +119,7 @@ class Machine:
         # --max-instructions: the instructions left to run (charged by generated code)
         self.max_instructions: int | None = getattr(ctx.options, "max_instructions", None)
         if self.max_instructions is not None:
-            limit = self.max_instructions
-            self.namespace["B"] = [limit]
-            self.namespace["f_budget"] = lambda: fail_budget(limit)
+            self.namespace["f_budget"] = Budget(self.namespace, self.max_instructions).refill
         self.sync()
 
     def sync(self) -> None:
@@ -172,8 +170,26 @@ class Machine:
         run_guarded(self.entry(), self.prog.name, tick=tick)
 
 
-def fail_budget(limit: int) -> None:
-    raise VMFault(f"the run reached the --max-instructions limit of {limit} instructions")
+class Budget:
+    """--max-instructions: generated code counts the global BUDGET down; it is refilled from the
+    reserve in pieces small enough that the count stays a small int (the host's fast arithmetic)."""
+
+    PIECE = 1 << 28
+
+    def __init__(self, namespace: dict[str, Any], limit: int):
+        self.namespace, self.limit = namespace, limit
+        namespace["BUDGET"] = min(limit, self.PIECE)
+        self.reserve = limit - namespace["BUDGET"]
+
+    def refill(self) -> None:
+        left = self.namespace["BUDGET"]
+        while left < 0 and self.reserve > 0:
+            piece = min(self.reserve, self.PIECE)
+            self.reserve -= piece
+            left += piece
+        self.namespace["BUDGET"] = left
+        if left < 0:
+            raise VMFault(f"the run reached the --max-instructions limit of {self.limit} instructions")
 
 
 GLOBAL_ACCESS = {"LOAD_G", "STORE_G", "REF_G"}

@@ -12,6 +12,8 @@ from typing import Any
 from april_lang.vm.emitter import Emitter
 from april_lang.vm.support import RANGES
 
+INFINITE = 2**63
+
 
 class CheckOps(Emitter):
     """Checked arithmetic, indexing, dereferencing and range checks."""
@@ -108,9 +110,13 @@ class CheckOps(Emitter):
         i = self.pop_atom()
         if i.lstrip("-").isdigit() and lo <= int(i) <= hi:
             return str(int(i) - lo)
-        known = self.facts.get(i)
-        if known is None or not lo <= known[0] <= known[1] <= hi:
+        low, high = self.facts.get(i, (-INFINITE, INFINITE))
+        if low < lo and high > hi:
             self.line(f"if not {lo} <= {i} <= {hi}: f_index({i}, {lo}, {hi})")
+        elif low < lo:
+            self.line(f"if {i} < {lo}: f_index({i}, {lo}, {hi})")  # known not above hi
+        elif high > hi:
+            self.line(f"if {i} > {hi}: f_index({i}, {lo}, {hi})")  # known not below lo
         return i if lo == 0 else f"{i} - {lo}" if lo > 0 else f"{i} + {-lo}"
 
     def open_index(self) -> tuple[str, str]:

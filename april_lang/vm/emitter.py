@@ -44,7 +44,7 @@ class Emitter:
         budget: bool = False,
     ):
         self.prog = prog
-        # --max-instructions: each loop pass and each call charges its instructions to B[0]
+        # --max-instructions: each loop pass and each call charges its instructions to BUDGET
         self.budget = budget
         # globals only this code uses, never by reference: held in host locals g<slot> (the
         # program's body, whose variables are globals no procedure may touch)
@@ -73,6 +73,7 @@ class Emitter:
         self.highs_used: set[str] = set()
         # bounds known where the code being written runs: fixed host local -> (lowest, highest)
         self.facts: dict[str, tuple[int, int]] = {}
+        self.constant_slots: dict[str, str] = {}  # host locals whose loads are a literal
 
     def atom(self, e: str) -> bool:
         """An entry of the symbolic stack that no store can change."""
@@ -88,8 +89,8 @@ class Emitter:
     def charge(self, n: int) -> None:
         """Count n instructions against --max-instructions (only written when it is given)."""
         if self.budget:
-            self.line(f"B[0] -= {max(n, 1)}")
-            self.line("if B[0] < 0: f_budget()")
+            self.line(f"BUDGET -= {max(n, 1)}")
+            self.line("if BUDGET < 0: f_budget()")
 
     def line(self, text: str) -> None:
         self.lines.append("    " * self.indent + text)
@@ -98,6 +99,8 @@ class Emitter:
     def temp(self, expr: str) -> str:
         self.ntemps += 1
         name = f"t{self.ntemps}"
+        if expr in self.facts:
+            self.facts[name] = self.facts[expr]  # what is known of a variable holds for its copy
         self.line(f"{name} = {expr}")
         return name
 

@@ -23,10 +23,12 @@ class ExpressionOps(Emitter):
         self.stack += [x, y, x, y]
 
     def op_LOAD_L(self, a: int, b: Any) -> None:
-        self.push(self.local(a) if self.code.level else self.glob(a))
+        name = self.local(a) if self.code.level else self.glob(a)
+        self.push(self.constant_slots.get(name, name))
 
     def op_LOAD_G(self, a: int, b: Any) -> None:
-        self.push(self.glob(a))
+        name = self.glob(a)
+        self.push(self.constant_slots.get(name, name))
 
     def op_LOAD_UP(self, a: int, b: int) -> None:
         self.push(f"{self.frame(a)}[{b + 1}]")

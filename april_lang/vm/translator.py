@@ -21,7 +21,7 @@ from april_lang.vm.calls import CallOps
 from april_lang.vm.checks import CheckOps
 from april_lang.vm.expressions import ExpressionOps
 from april_lang.vm.statements import StatementOps
-from april_lang.vm.structure import Flow, analyse
+from april_lang.vm.structure import Flow, analyse, dominates
 from april_lang.vm.support import is_flat
 
 # A long body is written as several host functions of about this many lines, each ending in a tail
@@ -32,7 +32,8 @@ MAX_LOOP_NESTING = 16  # the host allows 20 statically nested blocks
 MAX_INDENT = 80  # and 100 levels of indentation
 
 
-BOUND = re.compile(r"\((v\d+) (<|<=|>|>=|==|!=) (-?\d+)\)")
+BOUND = re.compile(r"\(([vg]\d+) (<|<=|>|>=|==|!=) (-?\d+)\)")
+INFINITE = 2**63
 
 
 class Unstructured(Exception):
@@ -101,8 +102,10 @@ class Translator(ExpressionOps, CheckOps, StatementOps, CallOps):
             if k == 0:
                 lines, positions = head + lines, head_pos + positions
             else:
-                lines = [f"def {self.fname(self.index)}_{k}({', '.join(names)}):", *lines]
-                positions = [positions[0], *positions]
+                head_k = [f"def {self.fname(self.index)}_{k}({', '.join(names)}):"]
+                head_k += ["    global BUDGET"] if self.budget else []
+                lines = [*head_k, *lines]
+                positions = [positions[0]] * len(head_k) + positions
             parts.append(("\n".join(lines) + "\n", positions))
         return parts
 
@@ -151,8 +154,99 @@ class Translator(ExpressionOps, CheckOps, StatementOps, CallOps):
         # header -> blocks dominated from inside its loop but outside it, written after its while
         self.deferred: dict[int, list[int]] = {}
         self.placed: set[int] = set()  # blocks with no successor written inline inside a loop
+        self.constant_slots = self.slots_set_once(flow)
+        self.counters = self.for_counters(flow)  # loop header -> (counter name, (lowest, highest))
+        self.bounded: set[str] = set()  # counters of the loops being written: facts may be known
         if self.tree(0):
             raise Unstructured("control falls off the function")
+
+    # -------- what the structure tells of values (checks.py leaves out the checks it makes needless)
+
+    def variable_of(self, op: str, a: int) -> str | None:
+        """The host local an instruction loads or stores, when it is one no other code can touch."""
+        if self.code.level == 0:
+            return f"g{a}" if op[-2:] in ("_G", "_L") and a in self.private else None
+        return f"v{a}" if op[-2:] == "_L" and a not in self.code.addressed else None
+
+    def slots_set_once(self, flow: Flow) -> dict[str, str]:
+        """Host locals given a literal by one store that comes before every load (FOR limits):
+        their loads are the literal."""
+        instrs = self.code.instrs
+        stores: dict[str, list[int]] = {}
+        loads: dict[str, list[int]] = {}
+        for i, (op, a, _) in enumerate(instrs):
+            name = self.variable_of(op, a) if op[:4] in ("STOR", "LOAD", "REF_") else None
+            if name is None:
+                continue
+            (loads if op.startswith("LOAD") else stores).setdefault(name, []).append(i)
+        block_of = {}
+        for b in flow.rpo:
+            for i in range(b, flow.end[b]):
+                block_of[i] = b
+        out = {}
+        for name, at in stores.items():
+            if len(at) != 1 or at[0] == 0 or instrs[at[0]][0] not in ("STORE_L", "STORE_G"):
+                continue
+            op, k, _ = instrs[at[0] - 1]
+            if op != "CONST" or type(self.prog.constants[k]) is not int or at[0] not in block_of:
+                continue
+            s = at[0]
+            if all(
+                i in block_of
+                and dominates(flow.idom, block_of[s], block_of[i])
+                and (block_of[i] != block_of[s] or i > s)
+                for i in loads.get(name, [])
+            ):
+                out[name] = self.const(k)
+        return out
+
+    def for_counters(self, flow: Flow) -> dict[int, tuple[str, tuple[int, int]]]:
+        """The FOR loops' counters: a header that tests counter > limit (or <), the counter stored
+        inside the loop only by its step (a literal of the test's sign) just before the jump back,
+        and given a literal just before the loop: all through the loop it is not below that literal
+        (not above, counting down); the header's test bounds it on the other side in the body."""
+        instrs = self.code.instrs
+        out = {}
+        for h, body in flow.loops.items():
+            if flow.end[h] - h != 4 or len(flow.preds[h]) != 1:
+                continue
+            (op0, a0, _), (op1, a1, _), (op2, _, _), (op3, _, _) = instrs[h : h + 4]
+            counter = self.variable_of(op0, a0) if op0.startswith("LOAD") else None
+            if counter is None or op2 not in ("GT", "LT") or op3 != "JUMP_IF_TRUE":
+                continue
+            touch = [
+                i
+                for b in body
+                for i in range(b, flow.end[b])
+                if instrs[i][0][:4] in ("STOR", "REF_")
+                and self.variable_of(instrs[i][0], instrs[i][1]) == counter
+            ]
+            if len(touch) != 1 or not instrs[touch[0]][0].startswith("STORE"):
+                continue
+            s = touch[0]
+            if s < 3 or s + 1 >= len(instrs) or instrs[s - 1][0] != "ADD" or instrs[s - 2][0] != "CONST":
+                continue
+            if instrs[s + 1][:2] != ("JUMP", h) or self.variable_of(*instrs[s - 3][:2]) != counter:
+                continue
+            k = self.prog.constants[instrs[s - 2][1]]
+            if type(k) is not int or k == 0 or (k > 0) != (op2 == "GT"):
+                continue
+            start = self.start_value(flow.preds[h][0], counter)
+            if start is not None:
+                out[h] = (counter, (start, INFINITE) if k > 0 else (-INFINITE, start))
+        return out
+
+    def start_value(self, pre: int, counter: str) -> int | None:
+        """The literal the counter is given last in the block before the loop (after its check)."""
+        instrs = self.code.instrs
+        for i in range(self.flow.end[pre] - 1, pre, -1):
+            op, a, _ = instrs[i]
+            if op.startswith("STORE") and self.variable_of(op, a) == counter:
+                j = i - 1 if instrs[i - 1][0] != "CHECK" else i - 2
+                if j >= pre and instrs[j][0] == "CONST" and type(self.prog.constants[instrs[j][1]]) is int:
+                    return int(self.prog.constants[instrs[j][1]])
+                return None
+        return None
 
     def tree(self, x: int) -> set[int]:
         """Write block x and the blocks it dominates; returns the blocks control may go on to
@@ -166,6 +260,12 @@ class Translator(ExpressionOps, CheckOps, StatementOps, CallOps):
         self.pos = self.code.positions[x]
         self.line("while True:")
         self.indent += 1
+        saved_facts, saved_bounded = dict(self.facts), set(self.bounded)
+        if x in self.counters:
+            # the counter stays within [start, limit] all through its loop (its test is in the header)
+            counter, bounds = self.counters[x]
+            self.bounded.add(counter)
+            self.facts[counter] = bounds
         self.loop_stack.append(x)
         self.loop_exits.append(set())
         fall = self.node_within(x, [c for c in flow.children[x] if c in body and flow.is_join(c)])
@@ -176,6 +276,7 @@ class Translator(ExpressionOps, CheckOps, StatementOps, CallOps):
             self.line(f"if pc != {x}: break" if x in fall else "break")
         exits = self.loop_exits.pop() | out
         self.loop_stack.pop()
+        self.facts, self.bounded = saved_facts, saved_bounded
         self.indent -= 1
         after = [c for c in flow.children[x] if c not in body] + self.deferred.pop(x, [])
         return self.sequence(exits, sorted(dict.fromkeys(after), key=flow.rpo.index))
@@ -286,12 +387,12 @@ class Translator(ExpressionOps, CheckOps, StatementOps, CallOps):
         instruction changes (``IF n < 2 THEN RETURN n END`` gives n >= 2 below), which lets the
         checks of the code that only this branch reaches be left out (checks.py)."""
         m = BOUND.fullmatch(cond)
-        if m is None or m.group(1) not in self.fixed:
+        if m is None or (m.group(1) not in self.fixed and m.group(1) not in self.bounded):
             return self.branch(x, t)
         name, op, k = m.group(1), m.group(2), int(m.group(3))
         if not holds:
             op = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "==": "!=", "!=": "=="}[op]
-        lo, hi = self.facts.get(name, (-(2**63), 2**63))
+        lo, hi = self.facts.get(name, (-INFINITE, INFINITE))
         lo, hi = {
             "<": (lo, min(hi, k - 1)),
             "<=": (lo, min(hi, k)),
@@ -473,6 +574,8 @@ class Translator(ExpressionOps, CheckOps, StatementOps, CallOps):
                 args.append(f"v{slot}")
         self.lines.insert(0, f"def {self.fname(self.index)}({', '.join(args)}):")
         self.positions.insert(0, self.pos)
+        if self.budget:
+            self.line("global BUDGET")
         if code.level >= 1 and code.positions:
             self.pos = code.positions[0]
             self.charge(self.starts[1] if len(self.starts) > 1 else len(code.instrs))
