@@ -19,8 +19,10 @@ list ``G``. A scalar VAR parameter is two host values, a container and an index 
 arrays and records are Python lists, passed by reference and copied where Modula-2 copies them.
 
 The rooms: support.py (what generated code calls), emitter.py (generated lines and the symbolic
-stack), translator.py (blocks and control flow), expressions.py, checks.py, statements.py,
-calls.py (what each instruction becomes); this file loads the translations and runs them.
+stack), translator.py (a code object's translation as a whole), structure.py (its flow graph),
+structured.py and flat.py (the two ways of writing the flow), bounds.py (what the flow tells of
+values), and what each instruction becomes: expressions.py, checks.py, statements.py, calls.py,
+control.py. This file loads the translations and runs them.
 """
 
 from __future__ import annotations
@@ -30,7 +32,7 @@ import sys
 import threading
 from collections.abc import Callable
 from dataclasses import dataclass
-from types import TracebackType
+from types import FrameType, TracebackType
 from typing import Any
 
 from april_lang.ast import Pos
@@ -349,7 +351,7 @@ def classify(e: BaseException, body_name: str) -> BaseException:
 
 
 def _depth() -> int:
-    f = sys._getframe()
+    f: FrameType | None = sys._getframe()
     n = 0
     while f is not None:
         n += 1

@@ -11,6 +11,7 @@ one line of host code. Expressions that a store could change are evaluated into 
 from __future__ import annotations
 
 import math
+from typing import Any
 
 from april_lang.ast import Pos
 from april_lang.chunk import Code, Program
@@ -74,6 +75,22 @@ class Emitter:
         # bounds known where the code being written runs: fixed host local -> (lowest, highest)
         self.facts: dict[str, tuple[int, int]] = {}
         self.constant_slots: dict[str, str] = {}  # host locals whose loads are a literal
+        # where the translation is: the instruction, the block, the stack depth each block expects
+        self.at = 0
+        self.current = 0
+        self.starts: list[int] = []
+        self.multi = False  # more than one block
+        self.reachable: set[int] = set()  # the blocks control can reach
+        self.cuts: list[int] = []  # body lines where a new part of a long function starts
+        self.entry_depth: dict[int, int] = {0: 0}
+        self.structured = False  # nested if/while (structured.py), else flat (flat.py)
+        self.exit: tuple[Any, ...] | None = None  # where the block's jump goes (structured)
+        self.region: tuple[int, int] | None = None  # the loop being written (flat)
+
+    def instr(self, i: int, op: str, a: Any, b: Any) -> None:
+        self.at = i
+        handler = getattr(self, "op_" + op)
+        handler(a, b)
 
     def atom(self, e: str) -> bool:
         """An entry of the symbolic stack that no store can change."""

@@ -1,0 +1,105 @@
+"""What the flow tells of values, so that checks.py can leave out checks that cannot fail.
+
+Only host locals that no other code can change are considered (a procedure's own locals that are
+not addressed, the program body's private globals): a FOR limit given a literal once before its
+loop reads as the literal, and a FOR counter stays between its start and its limit in the loop's
+body (structured.py applies the header's test); a bound from a test on a parameter that is never
+assigned holds in the code that test dominates.
+"""
+
+from __future__ import annotations
+
+from april_lang.vm.emitter import Emitter
+from april_lang.vm.structure import Flow, dominates
+
+INFINITE = 2**63
+
+
+class FlowBounds(Emitter):
+    """Constant slots and FOR counters of one code object."""
+
+    def variable_of(self, op: str, a: int) -> str | None:
+        """The host local an instruction loads or stores, when it is one no other code can touch."""
+        if self.code.level == 0:
+            return f"g{a}" if op[-2:] in ("_G", "_L") and a in self.private else None
+        return f"v{a}" if op[-2:] == "_L" and a not in self.code.addressed else None
+
+    def slots_set_once(self, flow: Flow) -> dict[str, str]:
+        """Host locals given a literal by one store that comes before every load (FOR limits):
+        their loads are the literal."""
+        instrs = self.code.instrs
+        stores: dict[str, list[int]] = {}
+        loads: dict[str, list[int]] = {}
+        for i, (op, a, _) in enumerate(instrs):
+            name = self.variable_of(op, a) if op[:4] in ("STOR", "LOAD", "REF_") else None
+            if name is None:
+                continue
+            (loads if op.startswith("LOAD") else stores).setdefault(name, []).append(i)
+        block_of = {}
+        for b in flow.rpo:
+            for i in range(b, flow.end[b]):
+                block_of[i] = b
+        out = {}
+        for name, at in stores.items():
+            if len(at) != 1 or at[0] == 0 or instrs[at[0]][0] not in ("STORE_L", "STORE_G"):
+                continue
+            op, k, _ = instrs[at[0] - 1]
+            if op != "CONST" or type(self.prog.constants[k]) is not int or at[0] not in block_of:
+                continue
+            s = at[0]
+            if all(
+                i in block_of
+                and dominates(flow.idom, block_of[s], block_of[i])
+                and (block_of[i] != block_of[s] or i > s)
+                for i in loads.get(name, [])
+            ):
+                out[name] = self.const(k)
+        return out
+
+    def for_counters(self, flow: Flow) -> dict[int, tuple[str, tuple[int, int]]]:
+        """The FOR loops' counters: a header that tests counter > limit (or <), the counter stored
+        inside the loop only by its step (a literal of the test's sign) just before the jump back,
+        and given a literal just before the loop: all through the loop it is not below that literal
+        (not above, counting down); the header's test bounds it on the other side in the body."""
+        instrs = self.code.instrs
+        out = {}
+        for h, body in flow.loops.items():
+            if flow.end[h] - h != 4 or len(flow.preds[h]) != 1:
+                continue
+            (op0, a0, _), (op1, a1, _), (op2, _, _), (op3, _, _) = instrs[h : h + 4]
+            counter = self.variable_of(op0, a0) if op0.startswith("LOAD") else None
+            if counter is None or op2 not in ("GT", "LT") or op3 != "JUMP_IF_TRUE":
+                continue
+            touch = [
+                i
+                for b in body
+                for i in range(b, flow.end[b])
+                if instrs[i][0][:4] in ("STOR", "REF_")
+                and self.variable_of(instrs[i][0], instrs[i][1]) == counter
+            ]
+            if len(touch) != 1 or not instrs[touch[0]][0].startswith("STORE"):
+                continue
+            s = touch[0]
+            if s < 3 or s + 1 >= len(instrs) or instrs[s - 1][0] != "ADD" or instrs[s - 2][0] != "CONST":
+                continue
+            if instrs[s + 1][:2] != ("JUMP", h) or self.variable_of(*instrs[s - 3][:2]) != counter:
+                continue
+            k = self.prog.constants[instrs[s - 2][1]]
+            if type(k) is not int or k == 0 or (k > 0) != (op2 == "GT"):
+                continue
+            start = self.start_value(flow, flow.preds[h][0], counter)
+            if start is not None:
+                out[h] = (counter, (start, INFINITE) if k > 0 else (-INFINITE, start))
+        return out
+
+    def start_value(self, flow: Flow, pre: int, counter: str) -> int | None:
+        """The literal the counter is given last in the block before the loop (after its check)."""
+        instrs = self.code.instrs
+        for i in range(flow.end[pre] - 1, pre, -1):
+            op, a, _ = instrs[i]
+            if op.startswith("STORE") and self.variable_of(op, a) == counter:
+                j = i - 1 if instrs[i - 1][0] != "CHECK" else i - 2
+                if j >= pre and instrs[j][0] == "CONST" and type(self.prog.constants[instrs[j][1]]) is int:
+                    return int(self.prog.constants[instrs[j][1]])
+                return None
+        return None

@@ -1,0 +1,238 @@
+"""The structured translation: the blocks as nested Python ``if`` and ``while`` statements, from the
+dominator tree of structure.py, in the manner of Ramsey's "Beyond Relooper" (ICFP 2022).
+
+A block reached from one block only is written inline where it is reached; a join (reached from
+several) is written after the code of the block that dominates it, and is tested for (``if pc ==
+j``) only where control may also be going somewhere else; a loop is a ``while True`` whose back
+edge is ``continue`` and whose exits are ``break`` with pc set to where they go, the blocks after
+it written after the ``while``. Whatever does not fit raises Unstructured (the flat translation
+is used instead).
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+from april_lang.opcodes import TERMINATORS
+from april_lang.vm.bounds import INFINITE, FlowBounds
+from april_lang.vm.control import ControlOps
+from april_lang.vm.structure import Flow
+
+# A long body is written as several host functions of about this many lines, each ending in a tail
+# call of the next: the host compiler's memory grows with the size of one function (a 200,000-line
+# function takes it past 600 MB), so it stays bounded per part.
+PART_LINES = 2000
+MAX_LOOP_NESTING = 16  # the host allows 20 statically nested blocks
+MAX_INDENT = 80  # and 100 levels of indentation
+
+BOUND = re.compile(r"\(([vg]\d+) (<|<=|>|>=|==|!=) (-?\d+)\)")
+
+
+class Unstructured(Exception):
+    """The flow does not fit nested if/while statements: the code is translated flat."""
+
+
+class StructuredFlow(ControlOps, FlowBounds):
+    """Blocks as nested if/while."""
+
+    def structured_body(self, flow: Flow) -> None:
+        self.structured = True
+        self.flow = flow
+        self.loop_stack: list[int] = []  # headers of the enclosing while loops, innermost last
+        self.loop_exits: list[set[int]] = []  # the targets each leaves to with break
+        # header -> blocks dominated from inside its loop but outside it, written after its while
+        self.deferred: dict[int, list[int]] = {}
+        self.placed: set[int] = set()  # blocks with no successor written inline inside a loop
+        self.constant_slots = self.slots_set_once(flow)
+        self.counters = self.for_counters(flow)  # loop header -> (counter name, (lowest, highest))
+        self.bounded: set[str] = set()  # counters of the loops being written: facts may be known
+        if self.tree(0):
+            raise Unstructured("control falls off the function")
+
+    def tree(self, x: int) -> set[int]:
+        """Write block x and the blocks it dominates; returns the blocks control may go on to
+        after the written code (with pc set to the one it goes to)."""
+        flow = self.flow
+        if x not in flow.loops:
+            return self.node_within(x, [c for c in flow.children[x] if flow.is_join(c)])
+        body = flow.loops[x]
+        if len(self.loop_stack) >= MAX_LOOP_NESTING:
+            raise Unstructured("loops nested too deep for the host")
+        self.pos = self.code.positions[x]
+        self.line("while True:")
+        self.indent += 1
+        saved_facts, saved_bounded = dict(self.facts), set(self.bounded)
+        if x in self.counters:
+            # the counter stays within [start, limit] all through its loop (its test is in the header)
+            counter, bounds = self.counters[x]
+            self.bounded.add(counter)
+            self.facts[counter] = bounds
+        self.loop_stack.append(x)
+        self.loop_exits.append(set())
+        fall = self.node_within(x, [c for c in flow.children[x] if c in body and flow.is_join(c)])
+        if any(t in body and t != x for t in fall):
+            raise Unstructured("a block of the loop is not placed")
+        out = fall - {x}  # falling off the body's end is back to the header: the while does it
+        if out:
+            self.line(f"if pc != {x}: break" if x in fall else "break")
+        exits = self.loop_exits.pop() | out
+        self.loop_stack.pop()
+        self.facts, self.bounded = saved_facts, saved_bounded
+        self.indent -= 1
+        after = [c for c in flow.children[x] if c not in body] + self.deferred.pop(x, [])
+        return self.sequence(exits, sorted(dict.fromkeys(after), key=flow.rpo.index))
+
+    def node_within(self, x: int, joins: list[int]) -> set[int]:
+        return self.sequence(self.block_code(x), joins)
+
+    def sequence(self, fall: set[int], joins: list[int]) -> set[int]:
+        """Write the joins (in reverse postorder) after code that goes on to the blocks fall: a join
+        is tested for (``if pc == j``) unless it is the only place control can go."""
+        joins = list(joins)
+        while joins:
+            y = joins.pop(0)
+            if y in self.placed:
+                continue
+            outer = next((h for h in self.loop_stack if y not in self.flow.loops[h]), None)
+            if outer is not None:
+                self.deferred.setdefault(outer, []).append(y)  # reached by break, after that loop
+                continue
+            if y not in fall:
+                raise Unstructured(f"block {y} is not reached where it is placed")
+            self.pos = self.code.positions[y]
+            if fall == {y} and not joins and y not in self.flow.loops:
+                if self.indent == 1 and not self.loop_stack and self.entry_depth.get(y, 0) == 0:
+                    if len(self.lines) - (self.cuts[-1] if self.cuts else 0) >= PART_LINES:
+                        self.cuts.append(len(self.lines))  # a new part of the function starts here
+                # the last join, and control can only go there: write it here and go on with its
+                # own joins (a long run of IF statements is a chain of joins: no recursion)
+                fall = self.block_code(y)
+                joins = [c for c in self.flow.children[y] if self.flow.is_join(c)]
+                continue
+            if fall == {y}:
+                fall = self.tree(y)
+                continue
+            self.line(f"if pc == {y}:")
+            self.indent += 1
+            fall = (fall - {y}) | self.tree(y)
+            self.indent -= 1
+        return fall
+
+    def block_code(self, x: int) -> set[int]:
+        flow = self.flow
+        if self.indent > MAX_INDENT:
+            raise Unstructured("nested too deep for the host")
+        self.stack = [f"s{i}" for i in range(self.entry_depth.get(x, 0))]
+        self.current = x
+        self.exit: tuple[Any, ...] | None = None
+        end = flow.end[x]
+        for i in range(x, end):
+            op, a, b = self.code.instrs[i]
+            self.pos = self.code.positions[i]
+            self.instr(i, op, a, b)
+        exit_, self.exit = self.exit, None
+        if exit_ is None:
+            if self.code.instrs[end - 1][0] in TERMINATORS:
+                return set()
+            if end >= len(self.code.instrs):
+                self.line("return")
+                return set()
+            self.spill()
+            self.entry_depth[end] = len(self.stack)
+            return self.branch(x, end)
+        if exit_[0] == "jump":
+            return self.branch(x, exit_[1])
+        if exit_[0] == "cond":
+            _, cond, yes, no = exit_
+            if yes == no:
+                return self.branch(x, yes)
+            self.line(f"if {cond}:")
+            self.indent += 1
+            fall = self.branch_knowing(x, yes, cond, True)
+            self.indent -= 1
+            if not fall:
+                # the if's branch never goes on (break, continue, return): no else needed
+                return self.branch_knowing(x, no, cond, False)
+            self.line("else:")
+            self.indent += 1
+            start = len(self.lines)
+            fall |= self.branch_knowing(x, no, cond, False)
+            self.indent -= 1
+            self.as_elif(start)
+            return fall
+        fall = set()
+        for n, t in enumerate(exit_[1]):
+            self.line(f"{'if' if n == 0 else 'elif'} pc == {t}:")
+            self.indent += 1
+            fall |= self.branch(x, t)
+            self.indent -= 1
+        return fall
+
+    def as_elif(self, start: int) -> None:
+        """``else:`` followed by nothing but one if statement becomes ``elif`` (an ELSIF chain stays
+        flat instead of nesting one level per arm)."""
+        inner = "    " * (self.indent + 1)
+        own = [i for i in range(start, len(self.lines)) if not self.lines[i].startswith(inner + " ")]
+        if not own or not self.lines[start].startswith(inner + "if "):
+            return
+        if any(not self.lines[i].startswith((inner + "elif ", inner + "else:")) for i in own[1:]):
+            return
+        del self.lines[start - 1], self.positions[start - 1]
+        for i in range(start - 1, len(self.lines)):
+            self.lines[i] = self.lines[i][4:]
+        head = self.lines[start - 1]
+        self.lines[start - 1] = head.replace("if ", "elif ", 1)
+
+    def branch_knowing(self, x: int, t: int, cond: str, holds: bool) -> set[int]:
+        """branch(x, t) where cond is known to hold (or not): a bound on a host local that no
+        instruction changes (``IF n < 2 THEN RETURN n END`` gives n >= 2 below), which lets the
+        checks of the code that only this branch reaches be left out (checks.py)."""
+        m = BOUND.fullmatch(cond)
+        if m is None or (m.group(1) not in self.fixed and m.group(1) not in self.bounded):
+            return self.branch(x, t)
+        name, op, k = m.group(1), m.group(2), int(m.group(3))
+        if not holds:
+            op = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "==": "!=", "!=": "=="}[op]
+        lo, hi = self.facts.get(name, (-INFINITE, INFINITE))
+        lo, hi = {
+            "<": (lo, min(hi, k - 1)),
+            "<=": (lo, min(hi, k)),
+            ">": (max(lo, k + 1), hi),
+            ">=": (max(lo, k), hi),
+            "==": (max(lo, k), min(hi, k)),
+            "!=": (lo, hi),
+        }[op]
+        saved = dict(self.facts)
+        self.facts[name] = (lo, hi)
+        try:
+            return self.branch(x, t)
+        finally:
+            self.facts = saved
+
+    def branch(self, x: int, t: int) -> set[int]:
+        """Control goes from block x to block t."""
+        flow = self.flow
+        if not flow.is_join(t) and flow.idom[t] == x and not flow.succs[t]:
+            self.placed.add(t)
+            return self.tree(t)  # a block that ends the function (RETURN) is written where it is reached
+        if self.loop_stack:
+            inner = self.loop_stack[-1]
+            if t not in flow.loops[inner]:
+                if t in self.loop_stack:
+                    self.charge(flow.end[x] - t)  # back to the header of an outer loop
+                self.line(f"pc = {t}")
+                self.line("break")
+                self.loop_exits[-1].add(t)
+                if not flow.is_join(t):  # no join list holds it: written after the loop it leaves
+                    outer = next(h for h in self.loop_stack if t not in flow.loops[h])
+                    self.deferred.setdefault(outer, []).append(t)
+                return set()
+            if t == inner:
+                self.charge(flow.end[x] - t)
+                self.line("continue")
+                return set()
+        if not flow.is_join(t) and flow.idom[t] == x:
+            return self.tree(t)
+        self.line(f"pc = {t}")
+        return {t}
