@@ -28,8 +28,8 @@ import numpy as np
 _HERE = Path(__file__).resolve().parent
 sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != _HERE]
 
-from sim.arm import solve_ik  # noqa: E402
 from sim.cell import CONTOUR_RISE, WORK_POSE_DEG  # noqa: E402
+from sim.puma560 import MODEL  # noqa: E402
 from sim.simcell import SimCell  # noqa: E402
 
 TOOL_DOWN = np.array([[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]])
@@ -39,7 +39,7 @@ def joints_for_tip(sim: SimCell, tip: np.ndarray) -> np.ndarray:
     t = np.eye(4)
     t[:3, :3] = TOOL_DOWN
     t[:3, 3] = tip - TOOL_DOWN @ sim.equipped().tip[:3, 3]
-    q = solve_ik(t, np.radians(WORK_POSE_DEG))
+    q = MODEL.solve(t, np.radians(WORK_POSE_DEG)).q
     if q is None:
         raise SystemExit(f"bench set-up: no joint solution for the tip at {tip}")
     return q

@@ -1,4 +1,4 @@
-"""The arm's kinematics (standard DH, numpy) and its joint servo (pybullet motors).
+"""The arm's joint servo (pybullet motors); its kinematics are the arm model's (sim/kinematics.py).
 
 The servo is the MK-II's joint loop: pybullet's POSITION_CONTROL motors, which solve
 for each tick's joint velocity  q̇ = kp·(q* − q)/tick + q̇*  as a constraint, with the
@@ -16,11 +16,6 @@ import pybullet as pb
 
 from sim import puma560 as P
 
-_D = np.array([j.d for j in P.DH])
-_A = np.array([j.a for j in P.DH])
-_CA = np.cos([j.alpha for j in P.DH])
-_SA = np.sin([j.alpha for j in P.DH])
-
 SERVO_KP = 0.2  # fraction of the position error removed per tick: 5 ms time constant at 1 ms
 SERVO_KD = 1.0  # velocity feed-forward taken in full
 _ZEROS = [0.0] * 6
@@ -37,52 +32,12 @@ ALTER_REFRESH = 8  # ticks
 ALTER_DRIFT = 1e-4  # rad
 
 
-def dh_frames(q: np.ndarray) -> np.ndarray:
-    """The DH frames 0..6 in the world, shape (7, 4, 4): T0 = I, T6 = the flange."""
-    ct, st = np.cos(q), np.sin(q)
-    steps = np.zeros((6, 4, 4))
-    steps[:, 0, 0], steps[:, 0, 1], steps[:, 0, 2], steps[:, 0, 3] = ct, -st * _CA, st * _SA, _A * ct
-    steps[:, 1, 0], steps[:, 1, 1], steps[:, 1, 2], steps[:, 1, 3] = st, ct * _CA, -ct * _SA, _A * st
-    steps[:, 2, 1], steps[:, 2, 2], steps[:, 2, 3] = _SA, _CA, _D
-    steps[:, 3, 3] = 1.0
-    frames = np.empty((7, 4, 4))
-    frames[0] = np.eye(4)
-    for i in range(6):
-        frames[i + 1] = frames[i] @ steps[i]
-    return frames
-
-
-def flange_fk(q: np.ndarray) -> np.ndarray:
-    """The flange (DH frame 6) in the world, 4×4."""
-    return dh_frames(q)[6]
-
-
-def jacobian(q: np.ndarray) -> np.ndarray:
-    """Geometric Jacobian of the flange origin, world axes: [v; ω] = J·q̇, shape (6, 6)."""
-    frames = dh_frames(q)
-    z = frames[:6, :3, 2].T
-    r = (frames[6, :3, 3] - frames[:6, :3, 3]).T
-    j = np.empty((6, 6))
-    j[0] = z[1] * r[2] - z[2] * r[1]  # z × r, written out: np.cross costs more than the rest
-    j[1] = z[2] * r[0] - z[0] * r[2]
-    j[2] = z[0] * r[1] - z[1] * r[0]
-    j[3:] = z
-    return j
-
-
 _INV_VELOCITY_LIMIT = 1.0 / P.VELOCITY_LIMIT
 _INV_VELOCITY_LIMITS = _INV_VELOCITY_LIMIT.tolist()
 
 
-def dls_joint_velocity(j: np.ndarray, twist: np.ndarray, damping: float = DLS_DAMPING) -> np.ndarray:
-    """q̇ = Jᵀ·(J·Jᵀ + λ²·I)⁻¹·twist: exact away from singularities, bounded near them."""
-    a = j @ j.T
-    a.flat[::7] += damping * damping  # + λ²·I, on the diagonal in place (one numpy call, not two)
-    return j.T @ np.linalg.solve(a, twist)
-
-
 def dls_matrix(j: np.ndarray, damping: float = DLS_DAMPING) -> np.ndarray:
-    """J⁺ = Jᵀ·(J·Jᵀ + λ²·I)⁻¹ (6×6), so that dls_joint_velocity(j, twist) = J⁺·twist."""
+    """J⁺ = Jᵀ·(J·Jᵀ + λ²·I)⁻¹ (6×6): q̇ = J⁺·twist, exact away from singularities, bounded near them."""
     a = j @ j.T
     a.flat[::7] += damping * damping
     return np.linalg.solve(a, j).T  # (A⁻¹·J)ᵀ = Jᵀ·A⁻¹, A being symmetric
@@ -97,30 +52,6 @@ def scale_to_limits(qd: np.ndarray) -> np.ndarray:
 def _within_limits(q: np.ndarray) -> np.ndarray:
     """q clipped to the joint limits (np.clip's own overhead is twice this, every tick)."""
     return np.minimum(np.maximum(q, P.LOWER), P.UPPER)
-
-
-def pose_error(current: np.ndarray, target: np.ndarray) -> np.ndarray:
-    """The twist (world axes) that takes `current` to `target` in unit time (small-angle)."""
-    r = target[:3, :3] @ current[:3, :3].T
-    w = 0.5 * np.array([r[2, 1] - r[1, 2], r[0, 2] - r[2, 0], r[1, 0] - r[0, 1]])
-    return np.concatenate([target[:3, 3] - current[:3, 3], w])
-
-
-def solve_ik(
-    target: np.ndarray, q0: np.ndarray, iterations: int = 300, tol: float = 1e-10
-) -> np.ndarray | None:
-    """Flange pose → joints, by damped Newton steps from q0 (steps bounded to 0.2 rad, so
-    it starts well from a singular pose such as READY). None if it does not converge or
-    ends outside the joint limits."""
-    q = np.array(q0, dtype=float)
-    for _ in range(iterations):
-        err = pose_error(flange_fk(q), target)
-        size = float(np.linalg.norm(err))
-        if size < tol:
-            return q if np.all(q >= P.LOWER) and np.all(q <= P.UPPER) else None
-        step = dls_joint_velocity(jacobian(q), err, damping=0.05 if size > 1e-3 else 1e-4)
-        q = q + step * min(1.0, 0.2 / float(np.abs(step).max()))
-    return None
 
 
 class JointServo:
@@ -196,7 +127,7 @@ class JointServo:
         set-point; J⁺ made again when due (ALTER_REFRESH, ALTER_DRIFT), q̇* when J⁺ or the
         twist changed (plain floats on the six numbers: numpy's per-call cost dominates)."""
         if self._alter_age >= ALTER_REFRESH or self._alter_drift > ALTER_DRIFT:
-            self._alter = dls_matrix(self._jacobian(self.target.tolist()))
+            self._alter = dls_matrix(self.jacobian_at(self.target.tolist()))
             self._alter_age, self._alter_drift, self._alter_velocity = 0, 0.0, None
         self._alter_age += 1
         if self._alter_velocity is None:
@@ -234,12 +165,9 @@ class JointServo:
             self.target, self.target_velocity, self.moving = self.goal.copy(), np.zeros(6), False
         self._send()
 
-    def _jacobian_at_target(self) -> np.ndarray:
-        """J at the set-point, from pybullet's inverse-dynamics tree: the same numbers as
+    def jacobian_at(self, q: list[float]) -> np.ndarray:
+        """J at the joints q, from pybullet's inverse-dynamics tree: the arm model's
         jacobian() (tests check it) at a fifth of the cost."""
-        return self._jacobian(self.target.tolist())
-
-    def _jacobian(self, q: list[float]) -> np.ndarray:
         lin, ang = pb.calculateJacobian(
             self.body, self.flange_link, [0.0, 0.0, 0.0], q, _ZEROS, _ZEROS, physicsClientId=self.client
         )

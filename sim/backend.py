@@ -1,15 +1,25 @@
-"""The narrow interface between the APRIL runtime and a robot.
+"""The narrow interface between the APRIL runtime and a robot: RobotBackend.
 
-The runtime (``april_lang/runtime``) talks to the arm and its sensors only
-through this protocol, so that a real PUMA 560 with a real MK-II controller
-could take the simulator's place. It is what the paper's VAX saw over its
-serial lines: the SUPERVISOR line (joint state, joint motion orders), the ALTER
-line (a Cartesian velocity correction applied every control period) and the
-OSIRIS sensor processors (force/torque, infrared, ultrasound readings).
+The runtime (``april_lang/runtime``) talks to the arm and its sensors only through this
+protocol (and the types here and in sim/kinematics.py, which this module re-exports), so that
+a real PUMA 560 with a real MK-II controller could take the simulator's place. It is what the
+paper's VAX saw over its serial lines: the SUPERVISOR line (joint state, joint motion orders),
+the ALTER line (a Cartesian velocity correction applied every control period) and the OSIRIS
+sensor processors (force/torque, infrared, ultrasound readings).
 
-Units at this interface are SI: metres, radians, seconds, newtons, N·m. The
-language's mm and degrees are the runtime's business. Frames are 4×4
-homogeneous numpy arrays; twists and wrenches are 6-vectors (linear first).
+Units at this interface are SI: metres, radians, seconds, newtons, N·m. The language's mm and
+degrees are the runtime's business. Frames are 4×4 homogeneous numpy arrays; twists and
+wrenches are 6-vectors (linear first).
+
+What a real arm's backend must provide: every method below. Time is the controller's: the
+runtime calls ``step(period)`` once per control period after sending that period's commands,
+and a real backend blocks there until the period's deadline (the simulator runs the period's
+servo ticks instead); readings taken after ``step`` are that instant's. The arm model
+(``arm_model()``) is the one the arm obeys, its calibrated DH table and joint limits: the
+runtime plans with it and with nothing else. The methods marked *optional* are things a real
+arm may not know; each returns None then, and the runtime falls back on a stated default
+(a backend that subclasses RobotBackend explicitly inherits those None bodies). The runtime
+calls nothing that is not declared here.
 
 Nothing here imports the language: sim/ is usable on its own.
 """
@@ -17,9 +27,24 @@ Nothing here imports the language: sim/ is usable on its own.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Protocol, runtime_checkable
 
 import numpy as np
+
+from sim.kinematics import ArmModel, IKResult
+
+__all__ = [
+    "GRAVITY",
+    "IR_NAMES",
+    "ArmModel",
+    "IKResult",
+    "RobotBackend",
+    "Scene",
+    "Shape",
+    "ToolInfo",
+    "tool_gravity_wrench",
+]
 
 IR_NAMES: tuple[str, ...] = ("RF", "LF", "RC", "LC", "RE", "LE")
 
@@ -65,34 +90,34 @@ class RobotBackend(Protocol):
 
     # ---------------------------------------------------------- time
     def time(self) -> float:
-        """Seconds since the backend was started or reset."""
-
-    def step(self, dt: float) -> None:
-        """Advance by dt seconds (rounded to whole servo/physics ticks), applying the current commands."""
+        """s since the backend was started or reset (the controller's clock)."""
 
     @property
     def tick(self) -> float:
-        """The servo (physics) period in seconds; step(dt) runs round(dt / tick) ticks."""
+        """s: the servo period (the joint loop's; the simulator's physics tick). Control
+        periods are whole numbers of ticks."""
 
-    # ---------------------------------------------------------- arm state
+    def step(self, dt: float) -> None:
+        """Advance one control period of dt seconds (whole ticks: round(dt / tick)) under the
+        commands sent. The simulator runs the ticks; a real arm's backend blocks until the
+        period's deadline."""
+
+    # ---------------------------------------------------------- the arm
+    def arm_model(self) -> ArmModel:
+        """The arm's kinematics: its standard-DH table, joint limits (rad) and READY, with
+        forward and inverse kinematics and the Jacobian (sim/kinematics.py)."""
+
     def joint_positions(self) -> np.ndarray:
-        """Measured joint angles (6,), rad, with the standard-DH meaning of puma560.md."""
+        """Measured joint angles (6,), rad, with the meaning of arm_model()'s DH table."""
 
     def joint_velocities(self) -> np.ndarray:
         """Measured joint velocities (6,), rad/s."""
-
-    def joint_limits(self) -> tuple[np.ndarray, np.ndarray]:
-        """(lower, upper) joint limits (6,), rad."""
 
     def velocity_limits(self) -> np.ndarray:
         """Largest joint speeds the servo will command (6,), rad/s."""
 
     def flange_pose(self) -> np.ndarray:
-        """The flange (DH frame 6) in the world, 4×4, m."""
-
-    def jacobian(self) -> np.ndarray:
-        """6×6 geometric Jacobian of the flange origin in world axes at the measured joints:
-        [v; ω] = J · q̇."""
+        """The flange (DH frame 6) in the world, 4×4, m, measured."""
 
     # ---------------------------------------------------------- commands (the MK-II)
     def command_joints(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
@@ -110,7 +135,10 @@ class RobotBackend(Protocol):
     def hold(self) -> None:
         """Stop: zero velocity, hold the present measured pose."""
 
-    # ---------------------------------------------------------- tools
+    def close(self) -> None:
+        """Release the arm and the connection (the arm holding); safe to call twice."""
+
+    # ---------------------------------------------------------- tools and mountings
     def tools(self) -> dict[str, ToolInfo]:
         """The tools the changer offers, by name ("peg", "sharp_peg", "none")."""
 
@@ -121,10 +149,15 @@ class RobotBackend(Protocol):
         """The tool held now."""
 
     def sensor_frame(self) -> np.ndarray:
-        """The force sensor frame relative to the flange, 4×4."""
+        """The force sensor frame relative to the flange, 4×4, m."""
 
     def gripper_frame(self) -> np.ndarray:
-        """ToolRef: the end of the gripper where the IR sensors look out, relative to the flange."""
+        """ToolRef: the end of the gripper where the IR sensors look out, relative to the
+        flange, 4×4, m."""
+
+    def ir_frames(self) -> dict[str, np.ndarray]:
+        """The IR sensors' frames relative to the flange (4×4, m), by IR_NAMES; each looks
+        along its +Z."""
 
     # ---------------------------------------------------------- sensors
     def read_force(self) -> np.ndarray:
@@ -135,29 +168,9 @@ class RobotBackend(Protocol):
         is the load's gravity wrench, tool_gravity_wrench(equipped(), R) (−m·g in sensor axes:
         with the tool pointing down, fz = −m·9.81)."""
 
-    def max_contact_stiffness(self) -> float:
-        """N/m: the stiffest contact the arm can meet along its tool's axis, its wrist sensor
-        and servo in series with a rigid surface (optional: a runtime assumes 2e5). The force
-        loop's gains are safe for it before the first touch tells the real stiffness."""
-
-    def effective_mass(self, q: np.ndarray, direction: np.ndarray) -> float:
-        """kg: the arm's inertia felt at the tool tip along a world direction at joints q (rad),
-        the wrist free to turn (optional: without it position motions do not slow down before
-        a contact, approach.py). What an impact at the tip has to stop."""
-
-    def servo_gain(self) -> float:
-        """The fraction of a joint's position error its servo removes per tick, with the
-        set-point's velocity fed forward in full (optional: a runtime assumes 0.2); with the
-        tick, it is the servo's lag in the runtime's loop model."""
-
-    def inertia_window(self) -> float:
-        """s: read_force's inertial part, m·a of the load, is the load's mean acceleration
-        over this last span (0 for a sensor that reads it instantly). A controller that
-        removes the load's inertia from the reading uses the same mean of what it commanded."""
-
     def read_ir(self) -> np.ndarray:
         """Raw IR readings (6,), in IR_NAMES order, in the sensor's own output unit
-        (a received intensity, 0 when nothing reflects). Rays are cast only here."""
+        (a received intensity, 0 when nothing reflects)."""
 
     def ir_calibration(self, material: str) -> tuple[np.ndarray, np.ndarray]:
         """The calibration curve for a surface material: (readings increasing, distances m),
@@ -167,7 +180,7 @@ class RobotBackend(Protocol):
         """Surface materials with a calibration curve; the first is the contour block's."""
 
     def ir_max_range(self) -> float:
-        """Largest distance (m) the IR sensors report; beyond it they read no echo."""
+        """m: the largest distance the IR sensors report; beyond it they read no echo."""
 
     def read_ultrasound(self) -> float | None:
         """Ultrasonic range in m, or None (no echo, or inside the dead zone)."""
@@ -176,9 +189,45 @@ class RobotBackend(Protocol):
     def objects(self) -> dict[str, np.ndarray]:
         """Named objects of the cell and their frames in the world (4×4, m)."""
 
-    # Optional, outside the protocol (a real arm need not have it; callers use getattr):
-    #   scene() -> Scene   the cell's boxes, the arm's and the held tool's solids, for the
-    #                      plot's surface under the path and the replay's 3-D view.
+    # ---------------------------------------------------------- optional: None when unknown
+    def max_contact_stiffness(self) -> float | None:
+        """N/m: the stiffest contact the arm can meet along its tool's axis, its wrist sensor
+        and servo in series with a rigid surface. The force loop's gains are safe for it
+        before the first touch tells the real stiffness. Optional: the runtime assumes 2e5."""
+        return None
+
+    def effective_mass(self, q: np.ndarray, direction: np.ndarray) -> float | None:
+        """kg: the arm's inertia felt at the tool tip along a world direction at joints q (rad),
+        the wrist free to turn: what an impact at the tip has to stop. Optional: without it
+        position motions do not slow down before a contact (april_lang/runtime/approach.py)."""
+        return None
+
+    def servo_gain(self) -> float | None:
+        """The fraction of a joint's position error its servo removes per tick, with the
+        set-point's velocity fed forward in full; with the tick, it is the servo's lag in the
+        runtime's loop model. Optional: the runtime assumes 0.2."""
+        return None
+
+    def inertia_window(self) -> float | None:
+        """s: read_force's inertial part, m·a of the load, is the load's mean acceleration
+        over this last span (0 for a sensor that reads it instantly). A controller that
+        removes the load's inertia from the reading uses the same mean of what it commanded.
+        Optional: the runtime assumes one tick."""
+        return None
+
+    def touching(self) -> str | None:
+        """The named object (objects()) the tool presses into most on the last tick, for an
+        over-force message. Optional: None also when nothing touches."""
+        return None
+
+    def scene(self) -> Scene | None:
+        """The cell's and the arm's solids, for the plot's surface under the path and the
+        replay's 3-D view. Optional."""
+        return None
+
+    def snapshot(self, path: str | Path, width: int = 800, height: int = 600) -> Path | None:
+        """A picture of the cell as a PNG at path, returned. Optional: None, nothing written."""
+        return None
 
 
 GRAVITY = np.array([0.0, 0.0, -9.81])  # m/s², world

@@ -21,9 +21,9 @@ from sim.contact import Box
 from sim.sensors.materials import Material, material
 from sim.workcell import Obj, Table, Workcell, default_workcell
 
-# Joints (deg) with the tool pointing about straight down over the table: a seed for the
-# inverse kinematics of work on the table. READY itself is a bad seed: its wrist is
-# singular (q5 = 0), and Newton steps from it may flip the wrist past joint 4's limits.
+# Joints (deg) with the tool pointing about straight down over the table: the configuration
+# (shoulder, elbow, wrist flip) the inverse kinematics of work on the table should stay near.
+# READY is a poor one: its wrist is singular (q5 = 0), so either wrist flip is as near.
 WORK_POSE_DEG = (0.0, 45.0, -180.0, 0.0, -45.0, 0.0)
 
 LAB = default_workcell()

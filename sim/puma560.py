@@ -1,4 +1,6 @@
-"""The PUMA 560's data: one source for the URDF generator, the servo and the tests.
+"""The PUMA 560's data: one source for the URDF generator, the servo, the arm model the cell
+publishes (``MODEL``, sim/kinematics.py: the one DH table and kinematics the runtime and the
+cell share) and the tests.
 
 Transcribed from docs/contract.md, The arm (standard DH in Paul's convention as in Corke's
 ``Puma560``; dynamics of Armstrong, Khatib and Burdick as reconciled by Corke and
@@ -10,6 +12,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+
+from sim.kinematics import ArmModel
 
 
 @dataclass(frozen=True)
@@ -58,11 +62,6 @@ LINKS: tuple[LinkInertia, ...] = (
     LinkInertia(0.09, (0.0, 0.0, 0.032), (0.00015, 0.00015, 0.00004)),
 )
 
-# Motor side (kept for the record and the docs; the servo is a stiff position loop).
-ARMATURE = (200e-6, 200e-6, 200e-6, 33e-6, 33e-6, 33e-6)  # kg·m², motor side
-GEAR_RATIO = (-62.61, 107.82, -53.71, 76.04, 71.92, 76.69)
-VISCOUS_MOTOR = (1.48e-3, 0.817e-3, 1.38e-3, 71.2e-6, 82.6e-6, 36.7e-6)  # N·m·s/rad, motor side
-
 # Servo limits (link side), chosen for this simulator and documented in docs/workcell.md:
 # peak joint torques of the order of the PUMA 560's rated ones, and joint speeds the
 # servo never exceeds when it turns a Cartesian command into joint motion.
@@ -79,11 +78,10 @@ ACCELERATION_LIMIT = np.array([4.0, 4.0, 4.0, 10.0, 10.0, 10.0])  # rad/s², of 
 LOWER = np.array([j.lower for j in DH])
 UPPER = np.array([j.upper for j in DH])
 
-# Named poses (rad).
-QZ = np.radians([0.0, 0.0, 0.0, 0.0, 0.0, 0.0])
-QR = np.radians([0.0, 90.0, -90.0, 0.0, 0.0, 0.0])  # READY
-QS = np.radians([0.0, 0.0, -90.0, 0.0, 0.0, 0.0])
-QN = np.radians([0.0, 45.0, -180.0, 0.0, 45.0, 0.0])
+QR = np.radians([0.0, 90.0, -90.0, 0.0, 0.0, 0.0])  # READY, rad
+
+# The arm model of this table: what SimCell.arm_model() publishes to the runtime.
+MODEL = ArmModel(np.array([(j.d, j.a, j.alpha) for j in DH]), LOWER, UPPER, QR)
 
 
 # ---------------------------------------------------------------- the end effector
@@ -172,4 +170,3 @@ IR_FRAMES: dict[str, np.ndarray] = {
 ULTRASOUND_FRAME = _frame(np.eye(3), (0.022, 0.0, FINGER_TOP))
 SENSOR_FRAME = _frame(np.eye(3), (0.0, 0.0, SENSOR_Z))
 TOOLREF_FRAME = _frame(np.eye(3), (0.0, 0.0, FINGER_TIP))
-PEGTIP_FRAME = _frame(np.eye(3), (0.0, 0.0, PEG_TIP))

@@ -21,8 +21,8 @@ import numpy as np
 import pybullet as pb
 
 from sim import puma560 as P
-from sim.arm import SERVO_KP, JointServo, jacobian
-from sim.backend import GRAVITY, IR_NAMES, Scene, Shape, ToolInfo
+from sim.arm import SERVO_KP, JointServo
+from sim.backend import GRAVITY, IR_NAMES, ArmModel, Scene, Shape, ToolInfo
 from sim.cell import UNNAMED_COLOUR, Cell, build_cell
 from sim.contact import (
     ContactElement,
@@ -155,7 +155,6 @@ class SimCell:
         self._spins = [_STILL] * (ACCEL_WINDOW + 1)
         self._tool_visual = -1
         self._ticks = 0
-        self._tool_pose, self._pose_tick = np.eye(4), -1
         self._flange, self._flange_tick = np.eye(4), -1
         self.equip(HELD_TOOL)
 
@@ -216,13 +215,6 @@ class SimCell:
             self._rotation, self._rotation_tick = pb.getMatrixFromQuaternion(self._state[5]), self._ticks
         return self._rotation
 
-    def _tick_pose(self) -> np.ndarray:
-        """The tool link's frame (world) this tick, from the state fetched after the step;
-        made once per tick, however many sensors ask."""
-        if self._pose_tick != self._ticks:
-            self._tool_pose, self._pose_tick = _pose(self._state[4], self._state[5]), self._ticks
-        return self._tool_pose
-
     def _flange_now(self) -> np.ndarray:
         """The flange's frame (world) this tick, once per tick, however many sensors ask:
         the tool link's frame (fetched after every step) moved FINGER_TIP back along its +Z,
@@ -252,17 +244,14 @@ class SimCell:
         states = pb.getJointStates(self.arm, self.joints, physicsClientId=self.client)
         return np.array([s[1] for s in states])
 
-    def joint_limits(self) -> tuple[np.ndarray, np.ndarray]:
-        return P.LOWER.copy(), P.UPPER.copy()
-
     def velocity_limits(self) -> np.ndarray:
         return P.VELOCITY_LIMIT.copy()
 
     def flange_pose(self) -> np.ndarray:
         return self._flange_now().copy()
 
-    def jacobian(self) -> np.ndarray:
-        return jacobian(self.joint_positions())
+    def arm_model(self) -> ArmModel:
+        return P.MODEL
 
     # ---------------------------------------------------------- commands
     def command_joints(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
@@ -285,8 +274,7 @@ class SimCell:
         self._velocities = [_STILL] * (ACCEL_WINDOW + 1)
         self._spins = [_STILL] * (ACCEL_WINDOW + 1)
         self._last_contact = None
-        self._pose_tick = self._flange_tick = -1
-        self._rotation_tick = -1
+        self._flange_tick = self._rotation_tick = -1
 
     def set_surfaces(self, surface: Surface, series_compliance: float = ROBOT_COMPLIANCE) -> None:
         """Give every box of the cell the same contact Surface, met through
@@ -414,6 +402,9 @@ class SimCell:
     def inertia_window(self) -> float:
         return ACCEL_WINDOW * self._tick
 
+    def ir_frames(self) -> dict[str, np.ndarray]:
+        return {name: P.IR_FRAMES[name].copy() for name in IR_NAMES}
+
     def read_ir(self) -> np.ndarray:
         rays, client, flange = self._ir_rays, self.client, self._flange_now()
         hits = rays.cast(client, flange) if rays.may_meet(client, flange, self.arm) else rays.misses
@@ -444,7 +435,7 @@ class SimCell:
             for box, material, colour in self._cell_boxes()
         ]
         shapes += _arm_shapes() + _tool_shapes(self.workcell.tools[self._tool.name])
-        dh = [(j.d, j.a, j.alpha) for j in P.DH]
+        dh = [(d, a, alpha) for d, a, alpha in P.MODEL.dh.tolist()]
         return Scene(shapes, dh, [P.IR_FRAMES[name].copy() for name in IR_NAMES])
 
     def _cell_boxes(self) -> list:
@@ -470,7 +461,8 @@ class SimCell:
         tick, None when nothing touches: what an over-force message names."""
         if self._last_contact is None:
             return None
-        pose, spheres, obstacles = self._tick_pose(), self._contact.spheres, self._contact.obstacles
+        pose = _pose(self._state[4], self._state[5])  # the tool link's frame, in which the spheres are
+        spheres, obstacles = self._contact.spheres, self._contact.obstacles
         centers = spheres.centers @ pose[:3, :3].T + pose[:3, 3]
         depth = spheres.radii[:, None] - _box_distances(centers, obstacles)[1]  # (spheres, boxes)
         deepest = int(np.argmax(depth)) % depth.shape[1]
@@ -503,8 +495,7 @@ class SimCell:
 
 
 def _pose(position, quaternion) -> np.ndarray:
-    """A 4×4 frame from pybullet's position and quaternion, written out in plain floats
-    (three times cheaper than filling np.eye(4), which matters on every sensor read)."""
+    """A 4×4 frame from pybullet's position and quaternion."""
     r0, r1, r2, r3, r4, r5, r6, r7, r8 = pb.getMatrixFromQuaternion(quaternion)
     x, y, z = position
     return np.array([[r0, r1, r2, x], [r3, r4, r5, y], [r6, r7, r8, z], _BOTTOM_ROW])
@@ -574,8 +565,6 @@ def _arm_shapes() -> list[Shape]:
     q = 0 from the joint origins, made relative to the DH frames at q = 0."""
     import xml.etree.ElementTree as ET
 
-    from sim.arm import dh_frames
-
     root = ET.parse(URDF_PATH).getroot()
     pose, carrier = {"base_link": np.eye(4)}, {"base_link": 0}
     for joint in root.iter("joint"):  # written parent before child
@@ -583,7 +572,7 @@ def _arm_shapes() -> list[Shape]:
         origin = joint.find("origin")
         pose[child] = pose[parent] @ _rpy_frame(origin.get("xyz"), origin.get("rpy"))
         carrier[child] = carrier[parent] + (joint.get("type") == "revolute")
-    at_zero = dh_frames(np.zeros(6))
+    at_zero = P.MODEL.frames(np.zeros(6))
     shapes = []
     for link in root.iter("link"):
         name = link.get("name")

@@ -76,8 +76,8 @@ def main() -> None:
     """Write the pictures of docs/workcell.md: python -m sim.snapshot [folder]."""
     import sys
 
-    from sim.arm import solve_ik
     from sim.cell import CONTOUR_RISE, WORK_POSE_DEG
+    from sim.puma560 import MODEL
     from sim.simcell import SimCell
 
     folder = Path(sys.argv[1] if len(sys.argv) > 1 else "docs/img")
@@ -88,10 +88,9 @@ def main() -> None:
         flange = np.eye(4)
         flange[:3, :3] = down
         flange[:3, 3] = tip - down @ sim.equipped().tip[:3, 3]
-        sim.reset_joints(solve_ik(flange, np.radians(WORK_POSE_DEG)))
+        sim.reset_joints(MODEL.solve(flange, np.radians(WORK_POSE_DEG)).q)
         sim.step(0.1)
-        print(sim.snapshot(folder / "workcell.png", 960, 720))
-        sim._place_tool_visual()
+        print(sim.snapshot(folder / "workcell.png", 960, 720))  # the held tool's picture placed too
         close = render(
             sim.client, 800, 600, target=tuple(tip + [0.0, 0.0, 0.08]), distance=0.45, yaw=70, pitch=-15
         )

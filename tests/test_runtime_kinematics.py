@@ -1,4 +1,6 @@
-"""Frames arithmetic and PUMA 560 kinematics of the runtime (no simulator needed)."""
+"""Frames arithmetic of the runtime, and the arm model it plans with (sim/kinematics.py, the
+one PUMA 560 kinematics, as sim/puma560.py makes it) against the tests' own DH oracle
+(tests/dh_oracle.py); no simulator needed."""
 
 from __future__ import annotations
 
@@ -9,88 +11,56 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from april_lang.runtime import frames, kinematics
-
-LOWER, UPPER = np.radians(kinematics.LIMITS_DEG[:, 0]), np.radians(kinematics.LIMITS_DEG[:, 1])
-
-# ---------------------------------------------------------------- an independent DH model
-
-
-def elementary(kind: str, v: float) -> np.ndarray:
-    m = np.eye(4)
-    c, s = math.cos(v), math.sin(v)
-    if kind == "rz":
-        m[:2, :2] = [[c, -s], [s, c]]
-    elif kind == "rx":
-        m[1:3, 1:3] = [[c, -s], [s, c]]
-    elif kind == "tz":
-        m[2, 3] = v
-    elif kind == "tx":
-        m[0, 3] = v
-    return m
-
-
-# d, a, alpha (deg) typed again from puma560.md
-TABLE = [(0.6718, 0, 90), (0, 0.4318, 0), (0.15005, 0.0203, -90), (0.4318, 0, 90), (0, 0, -90), (0, 0, 0)]
-
-
-def reference_fk(q: np.ndarray) -> np.ndarray:
-    t = np.eye(4)
-    for qi, (d, a, alpha) in zip(q, TABLE, strict=True):
-        t = (
-            t
-            @ elementary("rz", qi)
-            @ elementary("tz", d)
-            @ elementary("tx", a)
-            @ elementary("rx", math.radians(alpha))
-        )
-    return t
+from april_lang.runtime import frames
+from sim.kinematics import ArmModel
+from sim.puma560 import MODEL as arm
+from tests.dh_oracle import LIMITS_DEG, LOWER, NAMED_DEG, REFERENCE_P, TABLE, UPPER, reference_fk
 
 
 def random_q(rng: np.random.Generator) -> np.ndarray:
     return rng.uniform(LOWER, UPPER)
 
 
-@pytest.mark.parametrize(
-    "q_deg, p",
-    [
-        ((0, 0, 0, 0, 0, 0), (0.4521, -0.1500, 1.1036)),
-        ((0, 90, -90, 0, 0, 0), (0.0203, -0.1500, 1.5354)),
-        ((0, 0, -90, 0, 0, 0), (0.8636, -0.1501, 0.6515)),
-        ((0, 45, -180, 0, 45, 0), (0.5963, -0.1501, 0.6575)),
-    ],
-)
-def test_named_poses_match_the_reference_sheet(q_deg, p):
-    t = kinematics.forward(np.radians(q_deg))
-    assert np.allclose(t[:3, 3], p, atol=2e-4)
+@pytest.mark.parametrize("name", NAMED_DEG)
+def test_named_poses_match_the_reference_sheet(name):
+    t = arm.forward(np.radians(NAMED_DEG[name]))
+    assert np.allclose(t[:3, 3], REFERENCE_P[name], atol=2e-4)
 
 
 def test_forward_kinematics_matches_an_independent_dh_model():
     rng = np.random.default_rng(7)
     for _ in range(200):
         q = random_q(rng)
-        assert np.allclose(kinematics.forward(q), reference_fk(q), atol=1e-12)
+        assert np.allclose(arm.forward(q), reference_fk(q), atol=1e-12)
 
 
-def test_table_agrees_with_the_simulators_transcription():
-    puma = pytest.importorskip("sim.puma560")
-    for row, joint in zip(kinematics.DH, puma.DH, strict=True):
-        assert np.allclose(row, (joint.d, joint.a, joint.alpha))
-    for lim, joint in zip(np.radians(kinematics.LIMITS_DEG), puma.DH, strict=True):
-        assert np.allclose(lim, (joint.lower, joint.upper))
+def test_the_model_is_the_reference_sheets_table():
+    assert np.allclose(arm.dh, [(d, a, math.radians(alpha)) for d, a, alpha in TABLE], atol=1e-12)
+    assert np.allclose(np.degrees(arm.lower), [lo for lo, _ in LIMITS_DEG])
+    assert np.allclose(np.degrees(arm.upper), [hi for _, hi in LIMITS_DEG])
+    assert np.allclose(np.degrees(arm.ready), NAMED_DEG["qr"])
+    with pytest.raises(ValueError):
+        arm.ready[0] = 1.0  # shared by all who ask for it: read-only
+
+
+def test_the_model_refuses_a_table_its_inverse_kinematics_cannot_solve():
+    bent = np.array(arm.dh)
+    bent[4, 1] = 0.01  # a5 ≠ 0: the wrist is no longer spherical
+    with pytest.raises(ValueError, match="PUMA's geometry"):
+        ArmModel(bent, arm.lower, arm.upper, arm.ready)
 
 
 def test_jacobian_is_the_derivative_of_forward_kinematics():
     rng = np.random.default_rng(3)
     for _ in range(20):
         q = random_q(rng)
-        jac = kinematics.jacobian(q)
-        t0 = kinematics.forward(q)
+        jac = arm.jacobian(q)
+        t0 = arm.forward(q)
         h = 1e-7
         for i in range(6):
             dq = np.zeros(6)
             dq[i] = h
-            t1 = kinematics.forward(q + dq)
+            t1 = arm.forward(q + dq)
             v = (t1[:3, 3] - t0[:3, 3]) / h
             w = frames.rotation_vector(t1[:3, :3] @ t0[:3, :3].T) / h
             assert np.allclose(jac[:3, i], v, atol=1e-5)
@@ -101,39 +71,39 @@ def test_ik_round_trips_and_prefers_the_present_configuration():
     rng = np.random.default_rng(11)
     for _ in range(500):
         q = random_q(rng)
-        if abs(np.linalg.det(kinematics.jacobian(q))) < 1e-3:
+        if abs(np.linalg.det(arm.jacobian(q))) < 1e-3:
             continue  # near a singularity two solutions merge: either is right
-        target = kinematics.forward(q)
-        res = kinematics.solve(target, q + rng.normal(0, 0.02, 6), LOWER, UPPER)
+        target = arm.forward(q)
+        res = arm.solve(target, q + rng.normal(0, 0.02, 6), LOWER, UPPER)
         assert res.status == "Ok"
-        assert np.allclose(kinematics.forward(res.q), target, atol=1e-9)
+        assert np.allclose(arm.forward(res.q), target, atol=1e-9)
         assert np.allclose(res.q, q, atol=1e-6)
 
 
 def test_ik_finds_all_eight_configurations():
     q = np.radians([10, 40, -100, 20, 30, 40])
-    sols = kinematics.all_solutions(kinematics.forward(q), q)
+    sols = arm.all_solutions(arm.forward(q), q)
     assert len(sols) == 8
     distinct = {tuple(np.round(s, 6)) for s in sols}
     assert len(distinct) == 8
     for s in sols:
-        assert np.allclose(kinematics.forward(s), kinematics.forward(q), atol=1e-9)
+        assert np.allclose(arm.forward(s), arm.forward(q), atol=1e-9)
 
 
 def test_ik_says_out_of_reach_for_far_poses():
     far = frames.to_si(frames.trans(2000, 0, 500))
-    res = kinematics.solve(far, kinematics.QR, LOWER, UPPER)
+    res = arm.solve(far, arm.ready, LOWER, UPPER)
     assert res.status == "OutOfReach" and res.q is None
     inside = frames.to_si(frames.trans(0, 0, 600))  # on the shoulder axis, within d3 of it
-    assert kinematics.solve(inside, kinematics.QR, LOWER, UPPER).status == "OutOfReach"
+    assert arm.solve(inside, arm.ready, LOWER, UPPER).status == "OutOfReach"
 
 
 def test_ik_says_joint_limit_when_every_configuration_passes_one():
     q = np.radians([0, 90, -90, 0, 0, 0])
-    target = kinematics.forward(q)
+    target = arm.forward(q)
     tight_lower, tight_upper = LOWER.copy(), UPPER.copy()
     tight_lower[1] = tight_upper[1] = math.radians(10)  # joint 2 frozen at 10°, away from 90°
-    res = kinematics.solve(target, q, tight_lower, tight_upper)
+    res = arm.solve(target, q, tight_lower, tight_upper)
     assert res.status == "JointLimit"
 
 

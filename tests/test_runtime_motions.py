@@ -11,7 +11,7 @@ import math
 import numpy as np
 import pytest
 
-from april_lang.runtime import frames, kinematics
+from april_lang.runtime import frames
 from april_lang.runtime.errors import SafetyStop
 from april_lang.runtime.robot import Robot
 from april_lang.runtime.values import (
@@ -40,7 +40,7 @@ def cell():
 
 
 def fresh_robot(cell, tmp_path, period_ms: int, **kw) -> Robot:
-    cell.reset_joints(kinematics.QR)
+    cell.reset_joints(cell.arm_model().ready)
     cell.equip("peg")
     cell.step(0.05)
     return Robot(cell, period_ms=period_ms, trace_path=str(tmp_path / "trace.csv"), **kw)

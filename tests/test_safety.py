@@ -21,7 +21,7 @@ import numpy as np
 import pytest
 
 from april_lang import cli
-from april_lang.runtime import approach, frames, kinematics, motions
+from april_lang.runtime import approach, frames, motions
 from april_lang.runtime.errors import RuntimeFault, SafetyStop
 from april_lang.runtime.robot import RATED, Robot
 from april_lang.runtime.values import UND, Force, Reached, Sensor, Status
@@ -55,7 +55,7 @@ def cell():
 
 
 def fresh(cell, period_ms: int = 28) -> tuple[Robot, LoadRecorder]:
-    cell.reset_joints(kinematics.QR)
+    cell.reset_joints(cell.arm_model().ready)
     cell.equip("peg")
     cell.step(0.05)
     rec = LoadRecorder(cell)

@@ -1,4 +1,5 @@
-"""The simulated PUMA 560: kinematics against an independent DH model, servo, ALTER channel."""
+"""The simulated PUMA 560 against the tests' own DH oracle (tests/dh_oracle.py): its links,
+the arm model it publishes, the servo and the ALTER channel."""
 
 from __future__ import annotations
 
@@ -6,64 +7,12 @@ import numpy as np
 import pybullet as pb
 import pytest
 
-from sim.arm import solve_ik
 from sim.backend import RobotBackend
 from sim.cell import WORK_POSE_DEG
 from sim.simcell import SimCell
+from tests.dh_oracle import LIMITS_DEG, NAMED_DEG, REFERENCE_P, reference_frames
 
-# The standard-DH table of docs/contract.md (The arm), written out again here so that the test
-# does not share a single number with the code under test: (d, a, alpha in degrees).
-DH_TABLE = [
-    (0.6718, 0.0, 90.0),
-    (0.0, 0.4318, 0.0),
-    (0.15005, 0.0203, -90.0),
-    (0.4318, 0.0, 90.0),
-    (0.0, 0.0, -90.0),
-    (0.0, 0.0, 0.0),
-]
-LIMITS_DEG = [(-160, 160), (-45, 225), (-225, 45), (-110, 170), (-100, 100), (-266, 266)]
-NAMED_DEG = {
-    "qz": (0, 0, 0, 0, 0, 0),
-    "qr": (0, 90, -90, 0, 0, 0),
-    "qs": (0, 0, -90, 0, 0, 0),
-    "qn": (0, 45, -180, 0, 45, 0),
-}
-# Flange checks printed in puma560.md (position, m, to 0.1 mm).
-REFERENCE_P = {
-    "qz": (0.4521, -0.1500, 1.1036),
-    "qr": (0.0203, -0.1500, 1.5354),
-    "qs": (0.8636, -0.1501, 0.6515),
-    "qn": (0.5963, -0.1501, 0.6575),
-}
 TOOL_DOWN = np.array([[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]])
-
-
-def dh_step(theta: float, d: float, a: float, alpha_deg: float) -> np.ndarray:
-    al = np.radians(alpha_deg)
-    rz = np.array(
-        [
-            [np.cos(theta), -np.sin(theta), 0, 0],
-            [np.sin(theta), np.cos(theta), 0, 0],
-            [0, 0, 1, 0],
-            [0, 0, 0, 1],
-        ]
-    )
-    tz = np.eye(4)
-    tz[2, 3] = d
-    tx = np.eye(4)
-    tx[0, 3] = a
-    rx = np.array(
-        [[1, 0, 0, 0], [0, np.cos(al), -np.sin(al), 0], [0, np.sin(al), np.cos(al), 0], [0, 0, 0, 1]]
-    )
-    return rz @ tz @ tx @ rx
-
-
-def reference_frames(q: np.ndarray) -> list[np.ndarray]:
-    frames, t = [], np.eye(4)
-    for theta, (d, a, alpha) in zip(q, DH_TABLE, strict=True):
-        t = t @ dh_step(theta, d, a, alpha)
-        frames.append(t)
-    return frames
 
 
 def rotation_error_deg(r1: np.ndarray, r2: np.ndarray) -> float:
@@ -96,7 +45,7 @@ def configurations() -> list[np.ndarray]:
 
 def test_simcell_is_a_robot_backend(sim):
     assert isinstance(sim, RobotBackend)
-    lo, hi = sim.joint_limits()
+    lo, hi = sim.arm_model().lower, sim.arm_model().upper
     assert np.allclose(np.degrees(lo), [a for a, _ in LIMITS_DEG])
     assert np.allclose(np.degrees(hi), [b for _, b in LIMITS_DEG])
     assert np.all(sim.velocity_limits() > 0)
@@ -130,7 +79,7 @@ def test_jacobian_is_the_derivative_of_the_flange_pose(sim):
     rng = np.random.default_rng(7)
     for q in [np.radians(NAMED_DEG["qn"])] + list(rng.uniform(-1.0, 1.0, size=(5, 6))):
         sim.reset_joints(q)
-        j = sim.jacobian()
+        j = sim.arm_model().jacobian(sim.joint_positions())
         eps = 1e-6
         for k in range(6):
             dq = np.zeros(6)
@@ -141,7 +90,7 @@ def test_jacobian_is_the_derivative_of_the_flange_pose(sim):
             w = np.array([dr[2, 1], dr[0, 2], dr[1, 0]])
             assert np.allclose(j[:3, k], v, atol=1e-6)
             assert np.allclose(j[3:, k], w, atol=1e-6)
-        assert np.allclose(sim.servo._jacobian_at_target(), j, atol=1e-9)
+        assert np.allclose(sim.servo.jacobian_at(q.tolist()), j, atol=1e-9)  # the ALTER channel's
 
 
 def working_pose(sim: SimCell, tip=(0.70, -0.15, 0.50)) -> np.ndarray:
@@ -149,7 +98,7 @@ def working_pose(sim: SimCell, tip=(0.70, -0.15, 0.50)) -> np.ndarray:
     t = np.eye(4)
     t[:3, :3] = TOOL_DOWN
     t[:3, 3] = np.asarray(tip) - TOOL_DOWN @ sim.equipped().tip[:3, 3]
-    q = solve_ik(t, np.radians(WORK_POSE_DEG))
+    q = sim.arm_model().solve(t, np.radians(WORK_POSE_DEG)).q
     assert q is not None
     return q
 

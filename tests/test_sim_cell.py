@@ -9,9 +9,9 @@ import numpy as np
 import pybullet as pb
 import pytest
 
-from sim.arm import solve_ik
 from sim.backend import IR_NAMES
 from sim.cell import PROFILE_Y, TABLE_TOP, WORK_POSE_DEG, contour_height
+from sim.puma560 import MODEL
 from sim.simcell import SimCell
 
 TOOL_DOWN = np.array([[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]])
@@ -122,22 +122,24 @@ def test_the_whole_profile_is_reachable_with_the_peg_vertical_and_normal(sim):
         tip = origin + np.array([0.0, y, contour_height(y)])
         slope = np.degrees(np.arctan2(contour_height(y + 1e-4) - contour_height(y - 1e-4), 2e-4))
         for rotation in (TOOL_DOWN, TOOL_DOWN @ rot_x(-slope)):  # vertical; along the normal
-            sol = solve_ik(flange_for_tip(sim, tip, rotation), q)
+            sol = MODEL.solve(flange_for_tip(sim, tip, rotation), q).q
             assert sol is not None, (y, slope)
-        q = solve_ik(flange_for_tip(sim, tip, TOOL_DOWN), q)  # follow the branch along the path
+        q = MODEL.solve(flange_for_tip(sim, tip, TOOL_DOWN), q).q  # follow the branch along the path
 
 
 def test_the_hole_and_the_samples_are_reachable(sim):
     for name, frame in sim.objects().items():
         if name == "table":
             continue
-        assert solve_ik(flange_for_tip(sim, frame[:3, 3] + [0, 0, 0.01], TOOL_DOWN), SEED) is not None, name
+        assert MODEL.solve(flange_for_tip(sim, frame[:3, 3] + [0, 0, 0.01], TOOL_DOWN), SEED).q is not None, (
+            name
+        )
 
 
 def test_from_ready_a_joint_move_reaches_the_start_of_the_contour_without_touching(sim):
     sim.reset_joints(QR)
     start = sim.objects()["contour"][:3, 3] + np.array([0.0, 0.0, 0.02])
-    goal = solve_ik(flange_for_tip(sim, start, TOOL_DOWN), SEED)
+    goal = MODEL.solve(flange_for_tip(sim, start, TOOL_DOWN), SEED).q
     sim.command_joints(goal)
     touched = False
     for _ in range(400):
@@ -153,12 +155,14 @@ def test_from_ready_a_joint_move_reaches_the_start_of_the_contour_without_touchi
 def test_the_infrared_sensors_see_the_table_near_and_nothing_far(sim):
     # the peg's tip 5 mm above the table: the finger tips, where RF and LF look out, 30 mm
     sim.reset_joints(
-        solve_ik(flange_for_tip(sim, np.array([0.70, -0.15, TABLE_TOP + 0.005]), TOOL_DOWN), SEED)
+        MODEL.solve(flange_for_tip(sim, np.array([0.70, -0.15, TABLE_TOP + 0.005]), TOOL_DOWN), SEED).q
     )
     sim.step(0.05)
     near = sim.read_ir()
     assert near[IR_NAMES.index("RF")] > 0 and near[IR_NAMES.index("LF")] > 0
-    sim.reset_joints(solve_ik(flange_for_tip(sim, np.array([0.70, -0.15, TABLE_TOP + 0.2]), TOOL_DOWN), SEED))
+    sim.reset_joints(
+        MODEL.solve(flange_for_tip(sim, np.array([0.70, -0.15, TABLE_TOP + 0.2]), TOOL_DOWN), SEED).q
+    )
     sim.step(0.05)
     assert np.all(sim.read_ir() == 0)  # out of range: no echo
     sim.reset_joints(QR)
@@ -170,13 +174,13 @@ def test_the_ultrasound_sees_the_table_beyond_its_dead_zone(sim):
     base_height = 0.45  # of the gripper base above the table
     tip_height = base_height - (sim.equipped().tip[2, 3] - 0.12)
     sim.reset_joints(
-        solve_ik(flange_for_tip(sim, np.array([0.70, -0.15, TABLE_TOP + tip_height]), TOOL_DOWN), SEED)
+        MODEL.solve(flange_for_tip(sim, np.array([0.70, -0.15, TABLE_TOP + tip_height]), TOOL_DOWN), SEED).q
     )
     sim.step(0.05)
     r = sim.read_ultrasound()
     assert r == pytest.approx(base_height, abs=0.005)
     sim.reset_joints(
-        solve_ik(flange_for_tip(sim, np.array([0.70, -0.15, TABLE_TOP + 0.05]), TOOL_DOWN), SEED)
+        MODEL.solve(flange_for_tip(sim, np.array([0.70, -0.15, TABLE_TOP + 0.05]), TOOL_DOWN), SEED).q
     )
     sim.step(0.05)
     assert sim.read_ultrasound() is None  # dead zone
@@ -185,7 +189,7 @@ def test_the_ultrasound_sees_the_table_beyond_its_dead_zone(sim):
 def run_streams(seed: int) -> list[np.ndarray]:
     cell = SimCell(seed=seed)
     try:
-        q = solve_ik(flange_for_tip(cell, np.array([0.55, -0.31 + 0.08, 0.44 + 0.03]), TOOL_DOWN), SEED)
+        q = MODEL.solve(flange_for_tip(cell, np.array([0.55, -0.31 + 0.08, 0.44 + 0.03]), TOOL_DOWN), SEED).q
         cell.reset_joints(q)
         cell.command_cartesian_velocity(np.array([0.0, 0.05, -0.02, 0.0, 0.0, 0.0]))
         out = []

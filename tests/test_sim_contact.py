@@ -6,7 +6,6 @@ import numpy as np
 import pybullet as pb
 import pytest
 
-from sim.arm import solve_ik
 from sim.backend import tool_gravity_wrench
 from sim.cell import TABLE_TOP, WORK_POSE_DEG
 from sim.contact import (
@@ -19,6 +18,7 @@ from sim.contact import (
     peg_spheres,
     sphere_depths,
 )
+from sim.puma560 import MODEL
 from sim.simcell import SimCell
 
 TOOL_DOWN = np.array([[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]])
@@ -43,7 +43,7 @@ def tip_pose_joints(sim: SimCell, tip, rotation=TOOL_DOWN) -> np.ndarray:
     t = np.eye(4)
     t[:3, :3] = rotation
     t[:3, 3] = np.asarray(tip) - rotation @ sim.equipped().tip[:3, 3]
-    q = solve_ik(t, SEED)
+    q = MODEL.solve(t, SEED).q
     assert q is not None
     return q
 

@@ -13,7 +13,6 @@ import pytest
 
 from april_lang import cli
 from sim import puma560 as P
-from sim.arm import solve_ik
 from sim.backend import IR_NAMES
 from sim.cell import TABLE_TOP, WORK_POSE_DEG, build_cell
 from sim.sensors.materials import (
@@ -119,7 +118,7 @@ def press(sim: SimCell, name: str, depth: float, seconds: float = 0.4) -> float:
     t = np.eye(4)
     t[:3, :3] = TOOL_DOWN
     t[:3, 3] = top - [0.0, 0.0, depth] - TOOL_DOWN @ sim.equipped().tip[:3, 3]
-    q = solve_ik(t, SEED)
+    q = P.MODEL.solve(t, SEED).q
     assert q is not None
     sim.reset_joints(q)
     sim.step(seconds)
@@ -147,7 +146,7 @@ def test_the_contact_integrates_stably_at_the_tick_on_the_stiffest_material(sim)
         t = np.eye(4)
         t[:3, :3] = TOOL_DOWN
         t[:3, 3] = top + [0.0, 0.0, 0.0005] - TOOL_DOWN @ sim.equipped().tip[:3, 3]
-        sim.reset_joints(solve_ik(t, SEED))
+        sim.reset_joints(P.MODEL.solve(t, SEED).q)
         sim.step(0.1)
         forces = []
         sim.command_cartesian_velocity(np.array([0.0, 0.0, -0.001, 0.0, 0.0, 0.0]))
@@ -370,11 +369,11 @@ def test_the_infrared_and_the_ultrasound_sensors_see_the_file_s_objects(own):
     t = np.eye(4)
     t[:3, :3] = TOOL_DOWN
     t[:3, 3] = np.array([0.55, 0.0, top + above]) - TOOL_DOWN @ own.equipped().tip[:3, 3]
-    own.reset_joints(solve_ik(t, SEED))
+    own.reset_joints(P.MODEL.solve(t, SEED).q)
     own.step(0.05)
     assert own.read_ultrasound() == pytest.approx(0.45, abs=0.005)
     t[2, 3] -= above - 0.005  # the peg's tip 5 mm over the block: the finger tips 30 mm
-    own.reset_joints(solve_ik(t, SEED))
+    own.reset_joints(P.MODEL.solve(t, SEED).q)
     own.step(0.05)
     near = own.read_ir()
     assert near[IR_NAMES.index("RF")] > 0 and near[IR_NAMES.index("LF")] > 0

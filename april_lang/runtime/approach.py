@@ -23,7 +23,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from april_lang.runtime import kinematics
+from sim.backend import RobotBackend
 
 # of the smallest force rating: the rest is room for the moments at the sensor that friction at
 # the tip adds on the lever of the tool (at 100 mm/s into the contour, dry aluminium, my reached
@@ -111,16 +111,16 @@ class ApproachPlanner:
 
     COARSE = 9  # samples of the first look, that clears most motions
 
-    def __init__(self, backend, stiffness_n_per_m: float, rating_n: float) -> None:
+    def __init__(self, backend: RobotBackend, stiffness_n_per_m: float, rating_n: float) -> None:
         self.backend = backend
         self.stiffness, self.rating = stiffness_n_per_m, rating_n
-        scene = getattr(backend, "scene", None)
-        self.solids = Solids.of_scene(scene()) if callable(scene) else None
-        self.mass_of = getattr(backend, "effective_mass", None)
+        self.arm = backend.arm_model()
+        scene = backend.scene()
+        self.solids = None if scene is None else Solids.of_scene(scene)
 
     def plan(self, q_of_s: Callable[[float], np.ndarray], top_ds: float) -> SpeedCap | None:
         """A joint-space path q(s), its profile at most top_ds (1/s) fast."""
-        if self.solids is None or self.mass_of is None:
+        if self.solids is None:
             return None
         tip = np.asarray(self.backend.equipped().tip)
         coarse, _ = self.tips(q_of_s, self.COARSE, tip)
@@ -134,7 +134,7 @@ class ApproachPlanner:
     ) -> LineCap | None:
         """A straight line of the tip from start to goal (m, world), at most top_speed (m/s)
         fast; q: the joints at the start, the arm's inertia taken there."""
-        if self.solids is None or self.mass_of is None or not np.any(goal != start):
+        if self.solids is None or not np.any(goal != start):
             return None
         along = np.linspace(0.0, 1.0, self.COARSE)[:, None]
         if self.clear(start + along * (goal - start)):
@@ -157,14 +157,15 @@ class ApproachPlanner:
         if len(hits) == 0:
             return None
         first = int(hits[0])
-        mass = float(self.mass_of(qs[first], tips[first] - tips[first - 1]))
-        cap = speed_cap(tips, distance, impact_speed(self.stiffness, mass, self.rating))
+        mass = self.backend.effective_mass(qs[first], tips[first] - tips[first - 1])
+        if mass is None:  # the backend cannot tell: no cap (RobotBackend.effective_mass)
+            return None
+        cap = speed_cap(tips, distance, impact_speed(self.stiffness, float(mass), self.rating))
         return None if np.all(top_ds * cap.rate <= cap.cap) else cap
 
-    @staticmethod
-    def tips(q_of_s, n: int, tip_in_flange: np.ndarray) -> tuple[np.ndarray, list[np.ndarray]]:
+    def tips(self, q_of_s, n: int, tip_in_flange: np.ndarray) -> tuple[np.ndarray, list[np.ndarray]]:
         qs = [np.asarray(q_of_s(float(s))) for s in np.linspace(0.0, 1.0, n)]
-        return np.array([(kinematics.forward(q) @ tip_in_flange)[:3, 3] for q in qs]), qs
+        return np.array([(self.arm.forward(q) @ tip_in_flange)[:3, 3] for q in qs]), qs
 
 
 @dataclass(frozen=True)

@@ -52,20 +52,10 @@ TWIST_SMOOTHING = stability.TWIST_FILTER_TIME  # s
 JOINT_MARGIN = np.radians(1.0)  # JointLimit when a joint comes this close to a limit, moving toward it
 
 
-# Fig. 2b as the cell lays it out: RF on the right (−y of the flange), LF on the left, at the
-# finger tips. Used when the backend does not publish its IR layout (ir_frames()).
-DEFAULT_RF_IN_FLANGE = np.array([0.0, -12.5, 200.0])
-DEFAULT_LF_IN_FLANGE = np.array([0.0, 12.5, 200.0])
-
-
 def rf_side(robot: Robot, ref: np.ndarray) -> float:
     """Sign of RF's y relative to LF's in the compliance frame ref (relative to the flange, mm)."""
-    layout = getattr(robot.backend, "ir_frames", None)
-    if callable(layout):
-        poses = layout()
-        rf, lf = poses["RF"][:3, 3] / frames.MM, poses["LF"][:3, 3] / frames.MM
-    else:
-        rf, lf = DEFAULT_RF_IN_FLANGE, DEFAULT_LF_IN_FLANGE
+    poses = robot.backend.ir_frames()
+    rf, lf = poses["RF"][:3, 3] / frames.MM, poses["LF"][:3, 3] / frames.MM
     inv = frames.inverse(ref)
     y_rf = (inv[:3, :3] @ rf + inv[:3, 3])[1]
     y_lf = (inv[:3, :3] @ lf + inv[:3, 3])[1]
@@ -186,8 +176,8 @@ class CompMove:
         ticks = max(1, int(round(period / tick)))  # as Robot.end_period_interpolated steps
         self.tick, self.twist_gain = tick, min(1.0, tick / TWIST_SMOOTHING)
         self.command = backend.command_cartesian_velocity
-        window = getattr(backend, "inertia_window", None)
-        self.window = max(1, int(round(window() / tick))) if callable(window) else 1
+        window = backend.inertia_window()
+        self.window = 1 if window is None else max(1, int(round(window / tick)))
         self.recent, self.slot = [[0.0] * 6 for _ in range(self.window)], 0  # from rest
         matrix = self.period_matrix()
         # the compliance-frame twist -> the flange's, in flange axes (rotated to the world below)

@@ -22,6 +22,7 @@ Status.
 
 from __future__ import annotations
 
+import errno
 import math
 import sys
 import threading
@@ -30,7 +31,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from april_lang.runtime import compmove, frames, kinematics, motions, outfile
+from april_lang.runtime import compmove, frames, motions, outfile
 from april_lang.runtime.approach import ApproachPlanner
 from april_lang.runtime.errors import RuntimeFault, SafetyStop
 from april_lang.runtime.force_loop import ForceLoop
@@ -150,7 +151,8 @@ class Robot:
         self.trace = Trace(trace_path) if trace_path else None
         self.steps = 0
         self.source_line = 0  # the caller sets the APRIL source line of each library call
-        self.lower, self.upper = backend.joint_limits()
+        self.arm = backend.arm_model()  # the kinematics the arm obeys: motions are planned with it
+        self.lower, self.upper = self.arm.lower, self.arm.upper
         self.force_reader = ForceReader(backend)
         self.prox_reader = ProxReader(backend)
         self.sensor_in_flange_mm = frames.from_si(backend.sensor_frame())
@@ -177,8 +179,8 @@ class Robot:
         self.interrupt = threading.Event()
         # N/mm: the stiffest contact the arm can meet (its wrist sensor and servo in series),
         # the force loop's prior before a touch; and the stiffness the last force motion met
-        bound = getattr(backend, "max_contact_stiffness", None)
-        self.max_contact_stiffness = float(bound()) / 1000.0 if callable(bound) else DEFAULT_STIFFNESS_BOUND
+        bound = backend.max_contact_stiffness()
+        self.max_contact_stiffness = DEFAULT_STIFFNESS_BOUND if bound is None else float(bound) / 1000.0
         self.contact_stiffness: float | None = None
         # position motions that run into a solid of the cell arrive at a speed the sensor survives
         self.approach = ApproachPlanner(backend, self.max_contact_stiffness * 1000.0, float(RATED[:3].min()))
@@ -322,8 +324,7 @@ class Robot:
         name = self.motion.name
         if name not in POSITION_MOTIONS:
             return f"over-force: {what}"
-        touching = getattr(self.backend, "touching", None)
-        hit = touching() if callable(touching) else None
+        hit = self.backend.touching()
         thing = f"'{hit}'" if hit else "something"
         return f"the tool hit {thing} during {name} (line {self.source_line}): {what}"
 
@@ -414,7 +415,7 @@ class Robot:
         return status
 
     def solve_ik(self, flange_mm: np.ndarray, q_near: np.ndarray) -> np.ndarray | None:
-        result = kinematics.solve(frames.to_si(flange_mm), q_near, self.lower, self.upper)
+        result = self.arm.solve(frames.to_si(flange_mm), q_near)
         if result.q is None:
             self.refused_status = Status[result.status]
             self.refused_message = result.message
@@ -457,7 +458,7 @@ class Robot:
             if self._plot_temp:
                 outfile.discard(self._plot_temp)
                 self._plot_temp = None
-            if self.owns_backend and hasattr(self.backend, "close"):
+            if self.owns_backend:
                 self.owns_backend = False
                 self.backend.close()
         if errors:
@@ -470,9 +471,9 @@ class Robot:
                 self.trace.close()
             except OSError as e:
                 errors.append(e)
-        if self.snapshot_path and hasattr(self.backend, "snapshot"):
+        if self.snapshot_path:
             path, self.snapshot_path = self.snapshot_path, None
-            self.write_output("snapshot", path, self.backend.snapshot, errors)
+            self.write_output("snapshot", path, self.take_snapshot, errors)
         if self.plot_path and self.trace is not None and not errors:
             from april_lang.runtime.plot import plot_trace
 
@@ -487,6 +488,10 @@ class Robot:
             make = lambda temp: write_replay(self.trace.path, temp, info)  # noqa: E731
             self.write_output("replay", path, make, errors, ".html")
 
+    def take_snapshot(self, path: str) -> None:
+        if self.backend.snapshot(path) is None:
+            raise OSError(errno.ENOTSUP, "the robot backend takes no pictures")
+
     @staticmethod
     def write_output(what: str, path: str, make, errors: list[OSError], suffix: str = ".png") -> None:
         try:
@@ -499,9 +504,8 @@ class Robot:
     def run_info(self) -> RunInfo:
         """What the plot and the replay show beside the trace: the run's settings and the
         cell's geometry (when the backend can tell it)."""
-        scene = getattr(self.backend, "scene", None)
         return RunInfo(
-            self.program, self.period_ms, self.seed, scene() if callable(scene) else None,
+            self.program, self.period_ms, self.seed, self.backend.scene(),
             self.backend.objects(), self.backend.equipped().tip,
         )  # fmt: skip
 
@@ -531,7 +535,7 @@ class Robot:
         return self._joint_motion_to("MoveJ", q)
 
     def ready(self) -> Status:
-        return self._joint_motion_to("Ready", kinematics.QR.copy())
+        return self._joint_motion_to("Ready", self.arm.ready.copy())
 
     def appro(self, f: np.ndarray, d: float) -> Status:
         return self._joint_motion_to("Appro", motions.joint_goal_for_tool(self, f @ frames.trans(0, 0, -d)))

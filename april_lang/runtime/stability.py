@@ -163,14 +163,13 @@ def loop_parameters(robot: Robot, damping: float = 0.0) -> LoopParameters:
     inertia window, and the load its wrist sensor carries."""
     backend = robot.backend
     tick = float(backend.tick)
-    servo = getattr(backend, "servo_gain", None)
-    window = getattr(backend, "inertia_window", None)
+    servo, window = backend.servo_gain(), backend.inertia_window()
     return LoopParameters(
         period=robot.period_s,
         tick=tick,
-        servo_gain=float(servo()) if callable(servo) else SERVO_GAIN,
+        servo_gain=SERVO_GAIN if servo is None else float(servo),
         load_mass=float(robot.force_reader.tool.mass),
-        inertia_window=max(1, int(round(window() / tick))) if callable(window) else 1,
+        inertia_window=1 if window is None else max(1, int(round(window / tick))),
         damping=damping,
     )
 
