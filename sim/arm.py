@@ -111,7 +111,7 @@ class JointServo:
         """Once per servo tick: integrate the Cartesian command into the set-point, or move
         the set-point on toward a joint goal or along the last commanded velocity."""
         if self.twist is not None:
-            self._alter_tick()
+            self._alter_tick(self.twist)
         elif self.moving:
             self._approach_goal()
         elif self.extrapolating > 0:
@@ -122,7 +122,7 @@ class JointServo:
                 self.target = _within_limits(self.target + self.target_velocity * self.tick)
             self._send()
 
-    def _alter_tick(self) -> None:
+    def _alter_tick(self, twist: np.ndarray) -> None:
         """One tick of the ALTER channel: q̇* = J⁺·twist (within the speed limits) into the
         set-point; J⁺ made again when due (ALTER_REFRESH, ALTER_DRIFT), q̇* when J⁺ or the
         twist changed (plain floats on the six numbers: numpy's per-call cost dominates)."""
@@ -131,7 +131,7 @@ class JointServo:
             self._alter_age, self._alter_drift, self._alter_velocity = 0, 0.0, None
         self._alter_age += 1
         if self._alter_velocity is None:
-            qd = (self._alter @ self.twist).tolist()
+            qd = (self._alter @ twist).tolist()
             worst = max([abs(v) * k for v, k in zip(qd, _INV_VELOCITY_LIMITS, strict=True)])
             if worst > 1.0:  # scale_to_limits
                 qd = [v / worst for v in qd]

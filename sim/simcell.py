@@ -16,6 +16,7 @@ from __future__ import annotations
 import os
 from dataclasses import replace
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pybullet as pb
@@ -42,6 +43,9 @@ from sim.sensors.force import SENSOR_STIFFNESS, ForceTorqueSensor
 from sim.sensors.infrared import InfraredArray
 from sim.sensors.ultrasound import Ultrasound
 from sim.workcell import HELD_TOOL, Tool, Workcell, default_workcell, load_workcell
+
+if TYPE_CHECKING:
+    import xml.etree.ElementTree as ET
 
 _TOOL_Z = P.FINGER_TIP  # the tool link's frame is ToolRef: z = FINGER_TIP on the flange axis
 _SENSOR_Z_IN_TOOL = P.SENSOR_Z - P.FINGER_TIP  # the sensor's origin on the tool link's z axis
@@ -536,7 +540,8 @@ def _cell_shape(box, material: str | None, colour, objects: dict[str, np.ndarray
     owners = [name for name in objects if box.name.startswith(name)]
     owner = max(owners, key=len) if owners else None
     size = tuple((2.0 * box.half_extents).tolist())
-    rgba = (*(float(c) for c in colour), 1.0)
+    r, g, b = (float(c) for c in colour)
+    rgba = (r, g, b, 1.0)
     return Shape(box.name, "box", size, box.pose.copy(), -1, rgba, owner, material)
 
 
@@ -568,27 +573,49 @@ def _arm_shapes() -> list[Shape]:
     root = ET.parse(URDF_PATH).getroot()
     pose, carrier = {"base_link": np.eye(4)}, {"base_link": 0}
     for joint in root.iter("joint"):  # written parent before child
-        parent, child = joint.find("parent").get("link"), joint.find("child").get("link")
-        origin = joint.find("origin")
-        pose[child] = pose[parent] @ _rpy_frame(origin.get("xyz"), origin.get("rpy"))
+        parent, child = _attr(_child(joint, "parent"), "link"), _attr(_child(joint, "child"), "link")
+        pose[child] = pose[parent] @ _origin_frame(joint)
         carrier[child] = carrier[parent] + (joint.get("type") == "revolute")
     at_zero = P.MODEL.frames(np.zeros(6))
     shapes = []
     for link in root.iter("link"):
-        name = link.get("name")
+        name = _attr(link, "name")
         on_frame = np.linalg.inv(at_zero[carrier[name]]) @ pose[name]
         for visual in link.iter("visual"):
-            origin, geometry = visual.find("origin"), visual.find("geometry")[0]
-            rgba = tuple(float(v) for v in visual.find("material/color").get("rgba").split())
+            geometry = _child(visual, "geometry")[0]
+            r, g, b, a = (float(v) for v in _attr(_child(visual, "material/color"), "rgba").split())
+            size: tuple[float, ...]
             if geometry.tag == "box":
-                size = tuple(float(v) for v in geometry.get("size").split())
+                size = tuple(float(v) for v in _attr(geometry, "size").split())
             elif geometry.tag == "cylinder":
-                size = (float(geometry.get("radius")), float(geometry.get("length")))
+                size = (float(_attr(geometry, "radius")), float(_attr(geometry, "length")))
             else:
-                size = (float(geometry.get("radius")),)
-            local = on_frame @ _rpy_frame(origin.get("xyz"), origin.get("rpy"))
-            shapes.append(Shape(name, geometry.tag, size, local, carrier[name], rgba))
+                size = (float(_attr(geometry, "radius")),)
+            local = on_frame @ _origin_frame(visual)
+            shapes.append(Shape(name, geometry.tag, size, local, carrier[name], (r, g, b, a)))
     return shapes
+
+
+def _child(element: ET.Element, path: str) -> ET.Element:
+    """The sub-element at path, which the generated URDF always has."""
+    found = element.find(path)
+    if found is None:
+        raise ValueError(f"{URDF_PATH}: a <{element.tag}> without <{path}>")
+    return found
+
+
+def _attr(element: ET.Element, name: str) -> str:
+    """The attribute name, which the generated URDF always has."""
+    value = element.get(name)
+    if value is None:
+        raise ValueError(f"{URDF_PATH}: a <{element.tag}> without {name}=")
+    return value
+
+
+def _origin_frame(element: ET.Element) -> np.ndarray:
+    """The frame of element's <origin xyz rpy>."""
+    origin = _child(element, "origin")
+    return _rpy_frame(_attr(origin, "xyz"), _attr(origin, "rpy"))
 
 
 def _tool_shapes(tool: Tool) -> list[Shape]:

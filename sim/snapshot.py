@@ -88,7 +88,9 @@ def main() -> None:
         flange = np.eye(4)
         flange[:3, :3] = down
         flange[:3, 3] = tip - down @ sim.equipped().tip[:3, 3]
-        sim.reset_joints(MODEL.solve(flange, np.radians(WORK_POSE_DEG)).q)
+        q = MODEL.solve(flange, np.radians(WORK_POSE_DEG)).q
+        assert q is not None  # the contour is within reach (tests/test_sim_cell.py)
+        sim.reset_joints(q)
         sim.step(0.1)
         print(sim.snapshot(folder / "workcell.png", 960, 720))  # the held tool's picture placed too
         close = render(
