@@ -256,7 +256,8 @@ class _Reader:
 
     def material(self, name: str, data: Any, base: Material | None) -> Material:
         where = ("materials", name)
-        known = ("diffuse", "specular", "shininess", "looks_like", "colour", "stiffness", "youngs_modulus")
+        known: tuple[str, ...] = ("diffuse", "specular", "shininess", "looks_like", "colour", "stiffness")
+        known += ("youngs_modulus",)
         known += ("poisson_ratio", "damping", "loss_factor", "friction")
         self.table_of(data, where, known)
         values: dict[str, Any] = {} if base is None else {f.name: getattr(base, f.name) for f in fields(base)}
@@ -338,8 +339,8 @@ class _Reader:
         position = self.numbers(self.need(data, "position", where), (*where, "position"), (2, 3))
         yaw = self.number(data.get("yaw", 0.0), (*where, "yaw"))
         bottom = position[2] if len(position) == 3 else None
-        common = {"name": name, "shape": shape, "material": material, "position": position[:2]}
-        common |= {"bottom": bottom, "yaw": yaw}
+        common: dict[str, Any] = {"name": name, "shape": shape, "material": material}
+        common |= {"position": position[:2], "bottom": bottom, "yaw": yaw}
         if shape == "box":
             for key in ("width", "base", "profile", "slopes"):
                 if key in data:
@@ -453,7 +454,7 @@ def _key_lines(text: str) -> dict[tuple, tuple[int, int]]:
             continue
         header = _HEADER.match(line)
         if header:
-            path = _split_key(header.group(2))
+            path: tuple = _split_key(header.group(2))
             if header.group(1) == "[[":
                 counts[path] = counts.get(path, -1) + 1
                 path = (*path, counts[path])

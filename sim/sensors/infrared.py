@@ -87,7 +87,7 @@ class RayCone:
         self._columns = np.vstack([columns, np.concatenate([np.ones(2 * k), np.zeros(k)])])
         self._cast_length = lengths + backset
 
-    def cast(self, client_id: int, poses: np.ndarray) -> RayHits:
+    def cast(self, client_id: int, poses: np.ndarray | list[np.ndarray]) -> RayHits:
         """Cast from each pose (n, 4, 4) in the world."""
         return self.mount(np.asarray(poses, dtype=float).reshape(-1, 4, 4)).cast(client_id, _EYE4)
 
@@ -163,9 +163,9 @@ class RayBundle:
             ]
             return RayHits(body, link, np.reshape(distance, shape), np.reshape(cos_incidence, shape))
         along = np.fromiter(fraction, float, m) * self._length - self._backset
-        normals = np.fromiter(chain.from_iterable(normals), float, 3 * m).reshape(m, 3)
+        normal_rows = np.fromiter(chain.from_iterable(normals), float, 3 * m).reshape(m, 3)
         # cos θ = −(ray direction) · normal; a ray that met nothing has a zero normal
-        cos_incidence = np.einsum("ki,ki->k", world[2 * m :], normals)
+        cos_incidence = np.einsum("ki,ki->k", world[2 * m :], normal_rows)
         distance, cos_incidence = np.maximum(along, 0.0), np.maximum(cos_incidence, 0.0)
         return RayHits(body, link, distance.reshape(self.shape), cos_incidence.reshape(self.shape))
 

@@ -101,8 +101,10 @@ def _solid(
 
 def _pad(name: str, optical: tuple, k: float, loss: float, friction: float) -> Material:
     """optical: diffuse, specular, shininess, looks_like, colour."""
-    *reflection, looks_like, colour = optical
-    return Material(name, *reflection, looks_like, k, loss_damping(loss, k), friction, colour)
+    diffuse, specular, shininess, looks_like, colour = optical
+    return Material(
+        name, diffuse, specular, shininess, looks_like, k, loss_damping(loss, k), friction, colour
+    )
 
 
 PAD_THICKNESS = 0.010  # m: the rubber and foam samples (80 × 80 × 10 mm, like the others)
