@@ -148,10 +148,10 @@ class CompMove:
         self.tick = self.twist_gain = 0.0
         self.command = robot.backend.command_cartesian_velocity
         tool = robot.force_reader.tool
-        sensor = robot.sensor_in_flange_mm
+        in_flange = robot.sensor_in_flange_mm
         self.load_mass, self.load_com = tool.mass, tool.com
-        self.com_in_flange = sensor[:3, 3] * frames.MM + sensor[:3, :3] @ tool.com  # m
-        self.sensor_rot_t = sensor[:3, :3].T
+        self.com_in_flange = in_flange[:3, 3] * frames.MM + in_flange[:3, :3] @ tool.com  # m
+        self.sensor_rot_t = in_flange[:3, :3].T
 
     def check_reach(self) -> tuple[Status, str] | None:
         """OutOfReach / JointLimit for the target, before moving."""

@@ -161,6 +161,7 @@ def _stream(robot: Robot, name: str, profile: Trapezoid, q_of_s, qd_of_s, q_goal
             return sample.stop
         robot.end_period()
         waited += period
+        assert sample.qd is not None  # begin_period samples the joint speeds
         if np.max(np.abs(sample.q - q_goal)) < SETTLE_TOL and np.max(np.abs(sample.qd)) < SETTLE_QD:
             break
     return Status.Ok

@@ -266,6 +266,7 @@ def _rms(values: np.ndarray) -> float:
 
 
 def tilt_panel(ax, run: Run, view: PathView) -> None:
+    assert view.tilt is not None  # a tilt panel is made only for a run whose tool turned
     tool, normal = view.tilt
     ax.plot(run.t, tool, color="tab:orange", lw=1.2, label="tool axis")
     ax.plot(run.t, normal, color="black", lw=1.0, ls="--", label="surface normal under the tip")
@@ -368,7 +369,7 @@ def motion_legend(fig, run: Run) -> None:
     from matplotlib.patches import Patch
 
     names = list(dict.fromkeys(name for name, _, _ in motion_spans(run.rows)))
-    handles = [Patch(color=motion_colour(n), alpha=0.25, label=n) for n in names]
+    handles: list[Patch | Line2D] = [Patch(color=motion_colour(n), alpha=0.25, label=n) for n in names]
     if safety_stops(run):
         handles.append(Line2D([], [], color="red", lw=1.6, label="safety stop"))
     fig.legend(

@@ -146,8 +146,9 @@ class Robot:
         self.program = program  # its file name, for the plot's title and the replay
         self.period_ms = period_ms
         self._plot_temp: str | None = None
-        if (plot_path or replay_path) and not trace_path:  # drawn from a trace, kept beside them
-            self._plot_temp = trace_path = outfile.temporary_for(plot_path or replay_path, ".csv")
+        drawn = plot_path or replay_path
+        if drawn and not trace_path:  # drawn from a trace, kept beside them
+            self._plot_temp = trace_path = outfile.temporary_for(drawn, ".csv")
         self.trace = Trace(trace_path) if trace_path else None
         self.steps = 0
         self.source_line = 0  # the caller sets the APRIL source line of each library call
@@ -345,6 +346,7 @@ class Robot:
                 row_written = False
             else:
                 self.write_row(sample, name, status)  # the last row shows the arm at rest
+            assert sample.qd is not None  # sampled (with_qd)
             if np.max(np.abs(sample.qd)) < STILL_QD or waited >= STOP_MAX:
                 break
             self.backend.step(self.period_s)
@@ -366,6 +368,7 @@ class Robot:
             if waited > 0.0:
                 self.write_row(sample, name, status)
             force = self.force_cms @ sample.wrench
+            assert sample.raw is not None  # sample() keeps the raw reading
             if np.all(np.abs(force) < RELIEF_UNDER * self.limit) and np.all(
                 np.abs(sample.raw) < RELIEF_UNDER * RATED
             ):

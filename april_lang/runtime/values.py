@@ -59,7 +59,7 @@ class Sensor(IntEnum):
 class Force:
     """FORCE: (fx, fy, fz, mx, my, mz); a component may be UND."""
 
-    values: tuple[float, float, float, float, float, float]
+    values: tuple[float, ...]  # six
 
     def array(self) -> np.ndarray:
         return np.array(self.values, dtype=float)
@@ -69,7 +69,7 @@ class Force:
 class Distances:
     """DISTANCES: one per IR sensor, mm, in RF, LF, RC, LC, RE, LE order; UND or NO_ECHO allowed."""
 
-    values: tuple[float, float, float, float, float, float]
+    values: tuple[float, ...]  # six
 
     def array(self) -> np.ndarray:
         return np.array(self.values, dtype=float)
