@@ -397,7 +397,9 @@ def place_at(text: str, offset: int, whole_word: bool = True) -> Place | None:
             pass  # just after a comment, on a word: hover still finds it
         else:
             return None
-    start = offset - len(_WORD_BEFORE.search(code, 0, offset).group())
+    word = _WORD_BEFORE.search(code, 0, offset)
+    assert word is not None  # the pattern matches the empty string
+    start = offset - len(word.group())
     end = offset
     if whole_word:
         while end < len(code) and (code[end].isalnum() or code[end] == "_"):
@@ -483,12 +485,12 @@ def complete(
     if place.qualifier:
         members = members_of(resolve(scope, place.qualifier, lib))
         return Completions(place.start, matching(prefix, members or {}))
-    names: dict[str, Any] = {}
+    in_scope: dict[str, Any] = {}
     while scope is not None:
         for name, sym in scope.symbols.items():
-            names.setdefault(name, sym)
+            in_scope.setdefault(name, sym)
         scope = scope.parent
-    found = matching(prefix, names)
+    found = matching(prefix, in_scope)
     found += [Candidate(w, "keyword", w) for w in RESERVED_WORDS if w.startswith(prefix) and prefix]
     return Completions(place.start, found)
 

@@ -89,8 +89,9 @@ class AprilServer(LanguageServer):
         """The analysis to answer from (the current one, or while the text does not parse the
         last one that did: its scopes are still mostly right) and the text as it is now."""
         analysis, text = self.current(uri)
-        if not analysis.parsed and self.documents[uri].parsed is not None:
-            analysis = self.documents[uri].parsed
+        last_parsed = self.documents[uri].parsed
+        if not analysis.parsed and last_parsed is not None:
+            analysis = last_parsed
         return analysis, text
 
     def analyses_for_completion(self, uri: str, offset: int) -> list[Analysis]:
