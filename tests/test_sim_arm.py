@@ -7,7 +7,7 @@ import numpy as np
 import pybullet as pb
 import pytest
 
-from sim.backend import RobotBackend
+from sim.backend import ArmModel, RobotBackend
 from sim.cell import WORK_POSE_DEG
 from sim.simcell import SimCell
 from tests.dh_oracle import LIMITS_DEG, NAMED_DEG, REFERENCE_P, reference_frames
@@ -187,3 +187,37 @@ def test_the_committed_urdf_is_the_generators_output():
     from sim.make_urdf import URDF_PATH, urdf_text
 
     assert URDF_PATH.read_text() == urdf_text()  # regenerate with: python -m sim.make_urdf
+
+
+class CalibratedCell:
+    """The cell behind a backend whose arm model differs from the cell's own (joint 1 limited
+    to ±10°), as a real arm's calibrated model would: the runtime must plan with it."""
+
+    def __init__(self, cell: SimCell) -> None:
+        self.cell = cell
+        model = cell.arm_model()
+        lower, upper = np.array(model.lower), np.array(model.upper)
+        lower[0], upper[0] = np.radians(-10.0), np.radians(10.0)
+        self.model = ArmModel(model.dh, lower, upper, model.ready)
+
+    def __getattr__(self, name):
+        return getattr(self.cell, name)
+
+    def arm_model(self) -> ArmModel:
+        return self.model
+
+
+def test_the_runtime_plans_with_the_arm_model_its_backend_publishes(sim):
+    from april_lang.runtime.errors import SafetyStop
+    from april_lang.runtime.robot import Robot
+
+    sim.reset_joints(np.radians(NAMED_DEG["qr"]))
+    robot = Robot(CalibratedCell(sim), period_ms=28)
+    with pytest.raises(SafetyStop, match="joint 1 = 20.00 is outside -10 .. 10"):
+        robot.movej(20, 90, -90, 0, 0, 0)
+    turned = reference_frames(np.radians([20, 90, -90, 0, 0, 0]))[-1]  # reachable by the cell's own model
+    assert sim.arm_model().solve(turned, sim.joint_positions()).status == "Ok"
+    turned_mm = turned.copy()
+    turned_mm[:3, 3] *= 1000.0
+    assert robot.solve_ik(turned_mm, sim.joint_positions()) is None
+    assert robot.refused_status.name == "JointLimit"
