@@ -148,10 +148,12 @@ class ApproachPlanner:
     def clear(self, coarse: np.ndarray) -> bool:
         """The path through these samples of the tip stays clear of every solid (a point of the
         path between two samples is never farther from one of them than their distance)."""
+        assert self.solids is not None  # plan() and plan_line() ask only when there are solids
         steps = np.linalg.norm(np.diff(coarse, axis=0), axis=1)
         return bool(self.solids.distance(coarse).min() > CLEARANCE + steps.max(initial=0.0))
 
     def cap_for(self, tips: np.ndarray, qs: list[np.ndarray], top_ds: float) -> SpeedCap | None:
+        assert self.solids is not None  # as in clear()
         distance = self.solids.distance(tips)
         hits = approaching(distance).nonzero()[0]
         if len(hits) == 0:
