@@ -121,7 +121,7 @@ class TipRecorder(LoadRecorder):
     def __init__(self, cell):
         super().__init__(cell)
         self.tips: list[np.ndarray] = []
-        self.touching: list[bool] = []
+        self.touched: list[bool] = []  # not "touching": that is a backend method
 
     def step(self, dt: float) -> None:
         tip = np.asarray(self.cell.equipped().tip)
@@ -129,7 +129,7 @@ class TipRecorder(LoadRecorder):
             self.cell.step(self.cell.tick)
             self.loads.append(self.cell.true_wrench())
             self.tips.append((self.cell.flange_pose() @ tip)[:3, 3])
-            self.touching.append(self.cell.contact() is not None)
+            self.touched.append(self.cell.contact() is not None)
 
 
 def test_a_fast_motion_into_a_solid_meets_it_at_the_impact_speed(cell):
@@ -143,7 +143,7 @@ def test_a_fast_motion_into_a_solid_meets_it_at_the_impact_speed(cell):
     robot.tolerate(True)
     robot.speed(500.0)
     assert robot.moves(above(robot, "contour", 10.0, -30.0)) == Status.OverForce
-    touch = rec.touching.index(True)
+    touch = rec.touched.index(True)
     speeds = np.linalg.norm(np.diff(np.array(rec.tips), axis=0), axis=1) / cell.tick
     mass = cell.effective_mass(cell.joint_positions(), np.array([0.0, 0.0, -1.0]))
     v_impact = approach.impact_speed(cell.max_contact_stiffness(), mass, RATED[2])
