@@ -35,8 +35,8 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, Literal, TypeVar, dataclass_transform
 
 if TYPE_CHECKING:
+    from april_lang import types as T
     from april_lang.symbols import ProcSym, VarSym
-    from april_lang.types import ProcType
 
 
 @dataclass(frozen=True, slots=True)
@@ -453,7 +453,7 @@ class ProcDecl(Decl):
     end_name: Ident
     # Filled by the checker.
     symbol: ProcSym | None = annotation()
-    impl_type: ProcType | None = annotation()
+    impl_type: T.ProcType | None = annotation()
 
 
 @node

@@ -7,7 +7,7 @@ so type identity is object identity (Modula-2's name equivalence).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 INT_MIN, INT_MAX = -(2**31), 2**31 - 1
 CARD_MAX = 2**32 - 1
@@ -47,7 +47,9 @@ class Enum(Type):
 class Subrange(Type):
     """``[lo..hi]`` of a base type (a whole-number type, CHAR or an enumeration)."""
 
-    base: Type | None = None
+    # (these defaults, and Array's and OpenArray's, are there because Type's name has one: every
+    # Subrange, Array and OpenArray is made with its types)
+    base: Type = field(default_factory=Type)
     lo: int = 0
     hi: int = 0
 
@@ -59,8 +61,8 @@ class Subrange(Type):
 class Array(Type):
     """``ARRAY index OF elem``: ``length`` elements, the first at index ``lo``."""
 
-    index: Type | None = None  # an ordinal type (subrange, enum, CHAR, BOOLEAN)
-    elem: Type | None = None
+    index: Type = field(default_factory=Type)  # an ordinal type (subrange, enum, CHAR, BOOLEAN)
+    elem: Type = field(default_factory=Type)
     lo: int = 0
     length: int = 0
 
@@ -72,7 +74,7 @@ class Array(Type):
 class OpenArray(Type):
     """``ARRAY OF elem``, the type of an open array parameter."""
 
-    elem: Type | None = None
+    elem: Type = field(default_factory=Type)
 
     def describe(self) -> str:
         return f"ARRAY OF {self.elem}"
@@ -181,7 +183,7 @@ def base_of(t: Type) -> Type:
     """The host type of a subrange (and the full type of an opaque type inside its implementation);
     other types are their own base."""
     while isinstance(t, Subrange) or (isinstance(t, Opaque) and t.full is not None):
-        t = t.base if isinstance(t, Subrange) else t.full
+        t = t.base if isinstance(t, Subrange) else cast(Type, t.full)
     return t
 
 
