@@ -12,8 +12,9 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, cast
 
 from april_lang import ast as A
 from april_lang import types as T
@@ -123,12 +124,12 @@ def m2_mod(a: int, b: int) -> int:
 
 
 class Checker:
-    def __init__(self, natives: dict[str, NativeModule] | None = None, loader: ModuleLoader | None = None):
+    def __init__(self, natives: Mapping[str, NativeModule] | None = None, loader: ModuleLoader | None = None):
         if natives is None:
             from april_lang.stdlib import registry
 
             natives = registry()
-        self.natives = natives
+        self.natives: Mapping[str, NativeModule] = natives
         self.errors: list[Diagnostic] = []
         self.warnings: list[Diagnostic] = []  # never stop a compile; the CLI prints them
         self.universe = universe()
@@ -281,9 +282,9 @@ class Checker:
                     self.error(pos, f"module {name} does not implement {sym.name}")
                 self.scope.symbols[sym.name] = sym
             elif isinstance(decl, A.VarDecl):
-                t = self.type_expr(decl.typ)
+                vt = self.type_expr(decl.typ)
                 for n in decl.names:
-                    v = VarSym(n.name, n.pos, t, 0, -1, native_module=name)
+                    v = VarSym(n.name, n.pos, vt, 0, -1, native_module=name)
                     self.scope.symbols[n.name] = v
             else:
                 self.declaration(decl)
@@ -292,17 +293,19 @@ class Checker:
             ctype = tsym.type if isinstance(tsym, TypeSym) else ERROR
             self.scope.symbols[cname] = ConstSym(cname, None, ctype, value)
         # Union types: resolve member names to the opaque types now that all are declared.
-        for sym in self.scope.symbols.values():
-            if isinstance(sym, TypeSym) and isinstance(sym.type, T.Opaque) and sym.type.members:
-                sym.type.member_types = [
-                    self.scope.symbols[m].type for m in sym.type.members if m in self.scope.symbols
+        for union in self.scope.symbols.values():
+            if isinstance(union, TypeSym) and isinstance(union.type, T.Opaque) and union.type.members:
+                union.type.member_types = [
+                    cast(TypeSym, self.scope.symbols[m]).type
+                    for m in union.type.members
+                    if m in self.scope.symbols
                 ]
         modsym.exports = {
             k: v for k, v in self.scope.symbols.items() if v.pos is not None or k in native.constants
         }
-        for k, v in self.scope.symbols.items():
-            if isinstance(v, TypeSym | ConstSym | ProcSym | VarSym):
-                modsym.exports[k] = v
+        for k, exported in self.scope.symbols.items():
+            if isinstance(exported, TypeSym | ConstSym | ProcSym | VarSym):
+                modsym.exports[k] = exported
         self.scope, self.proc = saved_scope, saved_proc
         self.modules[name] = modsym
         assert self.info is not None
@@ -498,6 +501,7 @@ class Checker:
 
     def reveal_opaque(self, d: A.TypeDecl, opaque: T.Opaque) -> None:
         """TYPE T = ... in the implementation of T's module: T is that type there (and for the compiler)."""
+        assert d.typ is not None  # an implementation module's TYPE T = ... (opaque only in a definition)
         full = self.type_expr(d.typ, d.name.name)
         if full is ERROR:
             return
@@ -897,7 +901,8 @@ class Checker:
         self.info.procs.append(sym)
 
     def proc_body(self, d: A.ProcDecl) -> None:
-        sym: ProcSym = d.symbol
+        sym = d.symbol
+        assert sym is not None  # declared with the procedure
         if sym.scope is not None:
             return
         scope = Scope(sym.qualname, sym.level, self.scope)
@@ -1110,7 +1115,7 @@ class Checker:
                 and isinstance(self.scope.lookup(e.base.name), ModuleSym)
                 and not any(e.base.name in r.fields for r, _ in self.withs)
             ):
-                modsym = self.scope.lookup(e.base.name)
+                modsym = cast(ModuleSym, self.scope.lookup(e.base.name))  # a ModuleSym, as tested above
                 e.base.symbol = modsym
                 sym = modsym.exports.get(e.name)
                 if sym is None:
@@ -1121,16 +1126,16 @@ class Checker:
             bt = self.expr(e.base)
             if bt is ERROR:
                 return ERROR
-            rec = T.base_of(bt)
-            if isinstance(rec, T.Pointer) and isinstance(rec.target, T.Record):
+            selected = T.base_of(bt)
+            if isinstance(selected, T.Pointer) and isinstance(selected.target, T.Record):
                 self.error(e.pos, f"{e.name}: a pointer must be dereferenced with ^ before selecting a field")
                 return ERROR
-            if not isinstance(rec, T.Record):
+            if not isinstance(selected, T.Record):
                 self.error(
                     e.pos, f"field selection .{e.name} on a value of type {type_name(bt)}, not a record"
                 )
                 return ERROR
-            f = rec.fields.get(e.name)
+            f = selected.fields.get(e.name)
             if f is None:
                 self.error(e.pos, f"record has no field {e.name}")
                 return ERROR
@@ -1506,8 +1511,8 @@ class Checker:
             if not self.open_array_ok(p.type, at):
                 self.error(a.pos, f"type mismatch: {what} expects {type_name(p.type)}, found {type_name(at)}")
             return
-        if isinstance(at, T.ProcType) and isinstance(getattr(a, "symbol", None), ProcSym):
-            psym = a.symbol
+        psym = getattr(a, "symbol", None)
+        if isinstance(at, T.ProcType) and isinstance(psym, ProcSym):
             if psym.level > 1:
                 self.error(a.pos, f"local procedure {psym.name} cannot be used as a value")
                 return
@@ -1650,11 +1655,12 @@ class Checker:
             self.error(s.target.pos, "the left side of := must be a variable")
             return
         self.mark_written(s.target)
-        if isinstance(vt, T.ProcType) and isinstance(getattr(s.value, "symbol", None), ProcSym):
-            if s.value.symbol.level > 1:
-                self.error(s.value.pos, f"local procedure {s.value.symbol.name} cannot be assigned")
+        value_sym = getattr(s.value, "symbol", None)
+        if isinstance(vt, T.ProcType) and isinstance(value_sym, ProcSym):
+            if value_sym.level > 1:
+                self.error(s.value.pos, f"local procedure {value_sym.name} cannot be assigned")
                 return
-            if s.value.symbol.native_module:
+            if value_sym.native_module:
                 self.error(s.value.pos, "a library procedure cannot be assigned to a variable")
                 return
         if isinstance(tt, T.OpenArray):
