@@ -7,7 +7,7 @@ Every instruction records the source position it comes from.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 from april_lang import ast as A
 from april_lang import types as T
@@ -51,7 +51,7 @@ class Compiler:
         body.is_body = True
         self.prog.codes.append(body)
         self.add_procs(self.info.procs)
-        self.code_result = None
+        self.code_result: T.Type | None = None  # the result type of the function procedure being compiled
         units = self.add_units(self.info.units)
         self.code = body
         self.prog.global_inits = self.inits(self.info.scope, 0)
@@ -218,12 +218,14 @@ class Compiler:
             self.emit(f"{kind}_UPVP" if through_ref else f"{kind}_UP", lvl - sym.level, sym.index)
 
     def native_var(self, sym: VarSym) -> int:
-        mod = self.info.natives[sym.native_module]
-        key = (sym.native_module, sym.name)
+        module = sym.native_module
+        assert module is not None  # a variable of a native module
+        mod = self.info.natives[module]
+        key = (module, sym.name)
         for i, (m, n, _) in enumerate(self.prog.native_vars):
             if (m, n) == key:
                 return i
-        self.prog.native_vars.append((sym.native_module, sym.name, mod.variables.get(sym.name)))
+        self.prog.native_vars.append((module, sym.name, mod.variables.get(sym.name)))
         return len(self.prog.native_vars) - 1
 
     def designator(self, e: A.Expr) -> None:
@@ -275,6 +277,7 @@ class Compiler:
                 self.emit("REF_INDEX_OPEN" if ref and last else "INDEX_OPEN", pos=ix.pos)
             else:
                 op = "REF_INDEX" if ref and last else "INDEX"
+                bt = cast(T.Array, bt)  # an array, the checker made sure
                 self.emit(op, bt.lo, bt.lo + bt.length - 1, pos=ix.pos)
             t = bt.elem
 
@@ -338,10 +341,10 @@ class Compiler:
         if value is None:
             return
         lo_t, hi_t = range_of(target)
-        if lo_t is None or value is T.ZZ:
+        if lo_t is None or hi_t is None or value is T.ZZ:  # (range_of gives both or neither)
             return
         lo_v, hi_v = range_of(value)
-        if lo_v is not None and lo_t <= lo_v and hi_v <= hi_t:
+        if lo_v is not None and hi_v is not None and lo_t <= lo_v and hi_v <= hi_t:
             return
         self.emit("CHECK", lo_t, hi_t, pos=pos)
 
@@ -467,9 +470,10 @@ class Compiler:
             assert compile_std is not None, "a constant standard function is compiled as its value"
             compile_std(self, node, args)
             return
+        callee: Any = getattr(func, "symbol", None)  # a procedure called by name (Name, or a module's Field)
         if kind == "transfer":
             self.expr(args[0])
-            self.convert(args[0].type, func.symbol.type, node.pos)
+            self.convert(args[0].type, callee.type, node.pos)
             return
         ptype = T.base_of(func.type)
         assert isinstance(ptype, T.ProcType)
@@ -481,9 +485,9 @@ class Compiler:
             argc += self.argument(a, p, native)
         self.pos = node.pos
         if kind == "proc":
-            self.emit("CALL", self.proc_index[id(func.symbol)], argc, pos=node.pos)
+            self.emit("CALL", self.proc_index[id(callee)], argc, pos=node.pos)
         elif native:
-            self.emit("CALL_NATIVE", self.native(func.symbol), argc, pos=node.pos)
+            self.emit("CALL_NATIVE", self.native(callee), argc, pos=node.pos)
             if ptype.result is not None and T.base_of(ptype.result) is T.CHAR:
                 self.emit("FROM_NATIVE", "char")
         else:
@@ -554,9 +558,9 @@ class Compiler:
         elif T.base_of(src) is T.BOOLEAN:
             self.emit("TO_INT", pos=pos)
         lo, hi = range_of(dst)
-        if lo is not None:
+        if lo is not None and hi is not None:  # (range_of gives both or neither)
             slo, shi = range_of(src)
-            if slo is None or slo < lo or shi > hi:
+            if slo is None or shi is None or slo < lo or shi > hi:
                 self.emit("CHECK", lo, hi, pos=pos)
         if T.base_of(dst) is T.BOOLEAN:
             self.emit("TO_BOOL", pos=pos)
@@ -628,6 +632,7 @@ class Compiler:
             self.case(s)
         elif isinstance(s, A.With):
             self.designator(s.record)
+            assert s.slot is not None  # made by the checker
             self.store_var(s.slot)
             self.statements(s.body)
         elif isinstance(s, A.Return):
@@ -636,6 +641,7 @@ class Compiler:
             else:
                 # A structured result is the list itself: whoever receives it copies it.
                 self.expr(s.value)
+                assert self.code_result is not None  # RETURN with a value: in a function procedure
                 self.range_check(self.code_result, s.value.type, s.value.pos)
                 self.emit("RETURN_VALUE")
 
