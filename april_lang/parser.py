@@ -30,7 +30,7 @@ import os
 import re
 from copy import copy
 from itertools import islice
-from typing import Any, NamedTuple
+from typing import Any, NamedTuple, cast
 
 from april_lang import ast
 from april_lang.comments import Cleaned, LineIndex, blank_comments
@@ -96,9 +96,9 @@ def _parse(source: str, start: str) -> Any:
     if result is not None and not diagnostics:
         diagnostics = _end_name_errors(result) or _nesting_errors(result)
     if diagnostics:
-        failure = CompileErrors(diagnostics)
-        failure.incomplete = cleaned.incomplete if cleaned.errors else errors.first_at_end
-        raise failure
+        compile_errors = CompileErrors(diagnostics)
+        compile_errors.incomplete = cleaned.incomplete if cleaned.errors else errors.first_at_end
+        raise compile_errors
     return result
 
 
@@ -208,6 +208,7 @@ class _SyntaxErrors:
             return False
         if isinstance(error, UnexpectedCharacters):
             return True
+        assert isinstance(error, UnexpectedToken)  # the other kind of UnexpectedInput (lalr.py)
         if error.token.type == "$END":
             return False
         repair = _first_sound_repair(error, preferred)
@@ -263,7 +264,8 @@ class _SyntaxErrors:
             return
         parser = getattr(error, "parser", None)
         values = parser.parser_state.value_stack if parser is not None else []
-        self.at_end = Diagnostic(self.position(end), _describe_end(error.expected, values))
+        expected = cast(UnexpectedToken, error).expected  # (an UnexpectedCharacters never ends here)
+        self.at_end = Diagnostic(self.position(end), _describe_end(expected, values))
         self.diagnostics.append(self.at_end)
 
     def _is_echo(self, offset: int) -> bool:
@@ -463,7 +465,11 @@ def _lower_case_reserved_word(error: UnexpectedToken) -> Token | None:
     if _is_reserved_in_lower_case(token) and _accepts(state, stack, [token.upper()]):
         return token
     before = state.value_stack[-1] if state.value_stack else None
-    if _is_reserved_in_lower_case(before) and _accepts(state, stack[:-1], [before.upper(), token.type]):
+    if (
+        before is not None
+        and _is_reserved_in_lower_case(before)
+        and _accepts(state, stack[:-1], [before.upper(), token.type])
+    ):
         return before
     return None
 
@@ -889,6 +895,6 @@ def _qualident(designator: ast.Name | ast.Field) -> ast.QualIdent:
     parts = []
     while isinstance(designator, ast.Field):
         parts.append(designator.name)
-        designator = designator.base
+        designator = cast("ast.Name | ast.Field", designator.base)  # a set's type name: M.T at most
     parts.append(designator.name)
     return ast.QualIdent(designator.pos, parts[::-1])
