@@ -61,12 +61,35 @@ class HelpAction(argparse.Action):
         raise HelpRequested(parser.format_help())
 
 
+class Formatter(argparse.HelpFormatter):
+    """argparse's help formatter, given the terminal's width as shutil.get_terminal_size gives it:
+    argparse would import shutil (and the compressors shutil imports) at every start to ask."""
+
+    def __init__(self, prog: str) -> None:
+        super().__init__(prog, width=terminal_columns() - 2)
+
+
+def terminal_columns() -> int:
+    """$COLUMNS, else the width of the terminal on standard output, else 80 (as shutil says)."""
+    try:
+        columns = int(os.environ["COLUMNS"])
+    except (KeyError, ValueError):
+        columns = 0
+    if columns <= 0:
+        try:
+            columns = os.get_terminal_size(sys.__stdout__.fileno()).columns  # type: ignore[union-attr]
+        except (AttributeError, ValueError, OSError):
+            columns = 0
+    return columns or 80
+
+
 class Parser(argparse.ArgumentParser):
     """argparse that reports a usage error as an exception instead of exiting, and whose
     -h/--help raises HelpRequested, so that main writes the help where it writes its output."""
 
     def __init__(self, *args: object, **kwargs: object) -> None:
         kwargs["add_help"] = False
+        kwargs.setdefault("formatter_class", Formatter)
         super().__init__(*args, **kwargs)  # type: ignore[arg-type]
         self.add_argument("-h", "--help", action=HelpAction)
 
