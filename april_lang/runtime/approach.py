@@ -76,10 +76,13 @@ class SpeedCap:
     s: np.ndarray
     rate: np.ndarray
     cap: np.ndarray
+    lowest: float  # the cap's least value: no slower speed needs a look at where the tip is
 
     def clock(self, s: float, ds: float) -> float:
         """The factor (0, 1] on the motion's clock at s moving at ds/dt, so the tip keeps to the cap."""
         speed = ds * float(np.interp(s, self.s, self.rate))
+        if speed <= self.lowest:
+            return 1.0
         cap = float(np.interp(s, self.s, self.cap))
         return 1.0 if speed <= cap else max(cap / speed, 1e-3)
 
@@ -95,7 +98,7 @@ def speed_cap(tips: np.ndarray, distance: np.ndarray, v_impact: float) -> SpeedC
     for i in range(1, len(cap)):
         cap[i] = min(cap[i], math.sqrt(cap[i - 1] ** 2 + 2.0 * APPROACH_DECEL * (length[i] - length[i - 1])))
     s = np.linspace(0.0, 1.0, len(tips))
-    return SpeedCap(s, np.gradient(length, s), np.array(cap))
+    return SpeedCap(s, np.gradient(length, s), np.array(cap), min(cap))
 
 
 def approaching(distance: np.ndarray) -> np.ndarray:
@@ -179,9 +182,13 @@ class LineCap:
     span: np.ndarray  # goal − start, m
     cap: SpeedCap
 
-    def limit(self, tip: np.ndarray, speed: float) -> float:
-        """The factor (0, 1] on a velocity of `speed` (m/s) with the tip at `tip` (m, world)."""
-        s = float(np.clip((tip - self.start) @ self.span / (self.span @ self.span), 0.0, 1.0))
+    def limit(self, flange: np.ndarray, tip: np.ndarray, speed: float) -> float:
+        """The factor (0, 1] on a velocity of `speed` (m/s) with the flange at `flange` (4×4, m,
+        world) holding the tip at `tip` (homogeneous, in the flange)."""
+        if speed <= self.cap.lowest:
+            return 1.0
+        at = (flange @ tip)[:3]
+        s = float(np.clip((at - self.start) @ self.span / (self.span @ self.span), 0.0, 1.0))
         cap = float(np.interp(s, self.cap.s, self.cap.cap))
         return 1.0 if speed <= cap else max(cap / speed, 1e-3)
 

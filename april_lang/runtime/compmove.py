@@ -212,7 +212,7 @@ class CompMove:
             nominal = damping.nominal_velocity(error, self.free, robot.speed_mm_s)
             if line_cap is not None:  # running into a solid: at the speed it may be met at
                 speed = (nominal[0] ** 2 + nominal[1] ** 2 + nominal[2] ** 2) ** 0.5 * frames.MM
-                slower = line_cap.limit((flange_m @ tip)[:3], speed)
+                slower = line_cap.limit(flange_m, tip, speed)
                 nominal = nominal if slower == 1.0 else [v * slower for v in nominal]
             if self.force is not None:
                 nominal = self.force.pace(nominal)
