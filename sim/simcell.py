@@ -280,6 +280,16 @@ class SimCell:
         self._last_contact = None
         self._flange_tick = self._rotation_tick = -1
 
+    @property
+    def series_compliance(self) -> float:
+        """m/N in series with every contact: ROBOT_COMPLIANCE, unless set_surfaces or this
+        setter changed it (for tests and benchmarks; not part of the backend protocol)."""
+        return self._contact.series_compliance
+
+    @series_compliance.setter
+    def series_compliance(self, value: float) -> None:
+        self._contact.series_compliance = float(value)
+
     def set_surfaces(self, surface: Surface, series_compliance: float = ROBOT_COMPLIANCE) -> None:
         """Give every box of the cell the same contact Surface, met through
         `series_compliance` (m/N; 0: the surface alone is the whole contact), for

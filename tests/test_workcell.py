@@ -129,7 +129,7 @@ def press(sim: SimCell, name: str, depth: float, seconds: float = 0.4) -> float:
 
 def test_the_foam_pad_presses_with_its_own_stiffness(sim):
     k = MATERIALS["foam_pad"].stiffness
-    k = k / (1.0 + k * sim._contact.series_compliance)  # with whatever the robot puts in series
+    k = k / (1.0 + k * sim.series_compliance)  # with whatever the robot puts in series
     for depth in (0.001, 0.00176):
         assert press(sim, "sample_foam_pad", depth) == pytest.approx(k * depth, rel=0.01)
     assert sim.objects()["sample_foam_pad"][2, 3] == pytest.approx(TABLE_TOP + 0.010)
@@ -139,8 +139,8 @@ def test_the_contact_integrates_stably_at_the_tick_on_the_stiffest_material(sim)
     """Steel through the robot's compliance (136 N/mm, its damper all but gone): driven
     1 mm/s into the steel sample for 0.6 s, then held, the press rises smoothly to
     k_eff·depth and stays there, without ringing, at the 1 ms tick."""
-    series = sim._contact.series_compliance
-    sim._contact.series_compliance = ROBOT_COMPLIANCE  # what SimCell puts in series (issue 9)
+    series = sim.series_compliance
+    sim.series_compliance = ROBOT_COMPLIANCE  # what SimCell puts in series (issue 9)
     try:
         top = sim.objects()["sample_steel"][:3, 3]
         t = np.eye(4)
@@ -158,7 +158,7 @@ def test_the_contact_integrates_stably_at_the_tick_on_the_stiffest_material(sim)
             sim.step(0.001)
             forces.append(sim.contact().force[2])
     finally:
-        sim._contact.series_compliance = series
+        sim.series_compliance = series
     f = np.array(forces)
     k_eff = effective(MATERIALS["steel"].stiffness)
     assert 8.0 < f[-1] < 20.0  # ~0.1 mm into 136 N/mm
