@@ -18,8 +18,9 @@ servo ticks instead); readings taken after ``step`` are that instant's. The arm 
 (``arm_model()``) is the one the arm obeys, its calibrated DH table and joint limits: the
 runtime plans with it and with nothing else. The methods marked *optional* are things a real
 arm may not know; each returns None then, and the runtime falls back on a stated default
-(a backend that subclasses RobotBackend explicitly inherits those None bodies). The runtime
-calls nothing that is not declared here.
+(a backend that subclasses RobotBackend explicitly inherits those None bodies, and a required
+method it leaves out raises NotImplementedError). The runtime calls nothing that is not
+declared here.
 
 Nothing here imports the language: sim/ is usable on its own.
 """
@@ -91,33 +92,41 @@ class RobotBackend(Protocol):
     # ---------------------------------------------------------- time
     def time(self) -> float:
         """s since the backend was started or reset (the controller's clock)."""
+        raise NotImplementedError
 
     @property
     def tick(self) -> float:
         """s: the servo period (the joint loop's; the simulator's physics tick). Control
         periods are whole numbers of ticks."""
+        raise NotImplementedError
 
     def step(self, dt: float) -> None:
         """Advance one control period of dt seconds (whole ticks: round(dt / tick)) under the
         commands sent. The simulator runs the ticks; a real arm's backend blocks until the
         period's deadline."""
+        raise NotImplementedError
 
     # ---------------------------------------------------------- the arm
     def arm_model(self) -> ArmModel:
         """The arm's kinematics: its standard-DH table, joint limits (rad) and READY, with
         forward and inverse kinematics and the Jacobian (sim/kinematics.py)."""
+        raise NotImplementedError
 
     def joint_positions(self) -> np.ndarray:
         """Measured joint angles (6,), rad, with the meaning of arm_model()'s DH table."""
+        raise NotImplementedError
 
     def joint_velocities(self) -> np.ndarray:
         """Measured joint velocities (6,), rad/s."""
+        raise NotImplementedError
 
     def velocity_limits(self) -> np.ndarray:
         """Largest joint speeds the servo will command (6,), rad/s."""
+        raise NotImplementedError
 
     def flange_pose(self) -> np.ndarray:
         """The flange (DH frame 6) in the world, 4×4, m, measured."""
+        raise NotImplementedError
 
     # ---------------------------------------------------------- commands (the MK-II)
     def command_joints(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
@@ -126,38 +135,48 @@ class RobotBackend(Protocol):
         50 ms at their speed limits is a trajectory sample: the servo takes it at once and
         moves it on at qd until the next command (for 50 ms at most, then it stops); a
         farther one is a move, made at the speed and acceleration limits."""
+        raise NotImplementedError
 
     def command_cartesian_velocity(self, twist: np.ndarray) -> None:
         """The ALTER channel: a world-frame twist of the flange (v m/s about the flange
         origin, ω rad/s), held until the next command; the controller turns it into joint
         motion every servo tick (with its own Jacobian and joint-speed limits)."""
+        raise NotImplementedError
 
     def hold(self) -> None:
         """Stop: zero velocity, hold the present measured pose."""
+        raise NotImplementedError
 
     def close(self) -> None:
         """Release the arm and the connection (the arm holding); safe to call twice."""
+        raise NotImplementedError
 
     # ---------------------------------------------------------- tools and mountings
     def tools(self) -> dict[str, ToolInfo]:
         """The tools the changer offers, by name ("peg", "sharp_peg", "none")."""
+        raise NotImplementedError
 
     def equip(self, name: str) -> ToolInfo:
         """Change the tool; the force sensor's load changes with it."""
+        raise NotImplementedError
 
     def equipped(self) -> ToolInfo:
         """The tool held now."""
+        raise NotImplementedError
 
     def sensor_frame(self) -> np.ndarray:
         """The force sensor frame relative to the flange, 4×4, m."""
+        raise NotImplementedError
 
     def gripper_frame(self) -> np.ndarray:
         """ToolRef: the end of the gripper where the IR sensors look out, relative to the
         flange, 4×4, m."""
+        raise NotImplementedError
 
     def ir_frames(self) -> dict[str, np.ndarray]:
         """The IR sensors' frames relative to the flange (4×4, m), by IR_NAMES; each looks
         along its +Z."""
+        raise NotImplementedError
 
     # ---------------------------------------------------------- sensors
     def read_force(self) -> np.ndarray:
@@ -167,27 +186,34 @@ class RobotBackend(Protocol):
         Sign: pressing along the sensor's +Z on a surface gives fz > 0; at rest the reading
         is the load's gravity wrench, tool_gravity_wrench(equipped(), R) (−m·g in sensor axes:
         with the tool pointing down, fz = −m·9.81)."""
+        raise NotImplementedError
 
     def read_ir(self) -> np.ndarray:
         """Raw IR readings (6,), in IR_NAMES order, in the sensor's own output unit
         (a received intensity, 0 when nothing reflects)."""
+        raise NotImplementedError
 
     def ir_calibration(self, material: str) -> tuple[np.ndarray, np.ndarray]:
         """The calibration curve for a surface material: (readings increasing, distances m),
         measured at normal incidence, for interpolating a reading back to a distance."""
+        raise NotImplementedError
 
     def ir_materials(self) -> list[str]:
         """Surface materials with a calibration curve; the first is the contour block's."""
+        raise NotImplementedError
 
     def ir_max_range(self) -> float:
         """m: the largest distance the IR sensors report; beyond it they read no echo."""
+        raise NotImplementedError
 
     def read_ultrasound(self) -> float | None:
         """Ultrasonic range in m, or None (no echo, or inside the dead zone)."""
+        raise NotImplementedError
 
     # ---------------------------------------------------------- world model
     def objects(self) -> dict[str, np.ndarray]:
         """Named objects of the cell and their frames in the world (4×4, m)."""
+        raise NotImplementedError
 
     # ---------------------------------------------------------- optional: None when unknown
     def max_contact_stiffness(self) -> float | None:
