@@ -221,3 +221,61 @@ def test_the_runtime_plans_with_the_arm_model_its_backend_publishes(sim):
     turned_mm[:3, 3] *= 1000.0
     assert robot.solve_ik(turned_mm, sim.joint_positions()) is None
     assert robot.refused_status.name == "JointLimit"
+
+
+class ReticentCell:
+    """The cell behind a backend that knows none of the optional figures, as a real arm's
+    backend may: each answers None."""
+
+    def __init__(self, cell: SimCell) -> None:
+        self.cell = cell
+
+    def __getattr__(self, name):
+        return getattr(self.cell, name)
+
+    def max_contact_stiffness(self):
+        return None
+
+    def effective_mass(self, q, direction):
+        return None
+
+    def servo_gain(self):
+        return None
+
+    def inertia_window(self):
+        return None
+
+    def touching(self):
+        return None
+
+    def scene(self):
+        return None
+
+    def snapshot(self, path, width=800, height=600):
+        return None
+
+
+def test_a_backend_without_the_optional_figures_gets_the_stated_defaults(sim, tmp_path):
+    from april_lang.runtime import robot as R
+    from april_lang.runtime import stability
+
+    sim.reset_joints(np.radians(NAMED_DEG["qr"]))
+    robot = R.Robot(ReticentCell(sim), period_ms=28, snapshot_path=str(tmp_path / "cell.png"))
+    assert robot.max_contact_stiffness == R.DEFAULT_STIFFNESS_BOUND
+    loop = stability.loop_parameters(robot)
+    assert loop.servo_gain == stability.SERVO_GAIN and loop.inertia_window == 1
+    assert robot.run_info().scene is None and robot.approach.solids is None  # no slowing down
+    assert robot.movej(0, 80, -90, 0, 0, 0).name == "Ok"  # it moves all the same
+    with pytest.raises(OSError, match="takes no pictures"):
+        robot.close()
+    assert not (tmp_path / "cell.png").exists()
+
+
+def test_a_backend_subclassing_the_protocol_inherits_none_for_the_optional_methods_only():
+    class Bare(RobotBackend):
+        pass
+
+    bare = Bare()
+    assert bare.servo_gain() is None and bare.scene() is None and bare.touching() is None
+    with pytest.raises(NotImplementedError):
+        bare.read_force()  # a required method left out fails loudly
