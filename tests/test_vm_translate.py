@@ -141,3 +141,27 @@ def test_a_counter_in_range_needs_no_index_check():
     src = f"{HEAD}VAR a: ARRAY [1..10] OF INTEGER; i: INTEGER;\nBEGIN\n  {body}\nEND T.\n"
     source = Translator(compile_source(src, "t.mod"), 0, "t", frozenset({0, 1, 2})).translate()
     assert "f_index" not in source and "while True:" in source
+
+
+def test_the_arrays_of_enclosing_procedures_are_fetched_once_and_stay_right():
+    """A nested procedure takes the lists of its parents' arrays once on entry: they never change
+    (assignment copies into them), whatever the nested procedures store into them."""
+    src = (
+        HEAD + "TYPE V = ARRAY [0..4] OF INTEGER;\nVAR g, h: V; i: INTEGER;\n"
+        "PROCEDURE Outer(p: V; VAR q: V): INTEGER;\nVAR a: V; i, s: INTEGER;\n"
+        "  PROCEDURE Inner(k: INTEGER): INTEGER;\n"
+        "    PROCEDURE Deepest(): INTEGER;\n    BEGIN a := p; RETURN a[k] + q[k] END Deepest;\n"
+        "  BEGIN a[k] := a[k] + 1; q[k] := q[k] * 2; RETURN Deepest() + p[k] + a[k] END Inner;\n"
+        "BEGIN\n  FOR i := 0 TO 4 DO a[i] := i * 10 END;\n  s := 0;\n"
+        "  FOR i := 0 TO 4 DO s := s + Inner(i) END;\n  RETURN s + a[4]\nEND Outer;\n"
+        "BEGIN\n  FOR i := 0 TO 4 DO g[i] := i + 1; h[i] := 100 END;\n"
+        "  WriteInt(Outer(g, h), 0); WriteInt(h[0] + h[4], 6); WriteLn\nEND T.\n"
+    )
+    r = run_source(src, "t.mod")
+    assert (r.status, r.stdout) == (0, "1050   400\n"), r.stderr
+    from april_lang.driver import compile_source
+    from april_lang.vm.translator import Translator
+
+    prog = compile_source(src, "t.mod")
+    deepest = next(i for i, c in enumerate(prog.codes) if c.name.endswith("Deepest"))
+    assert "u2_" in Translator(prog, deepest, "t").translate()

@@ -21,8 +21,11 @@ class CheckOps(Emitter):
     def checked(self, expr: str, kind: str, side: str = "both") -> None:
         """The result in a temporary, checked against the kind's range; side "high" or "low" when
         the result cannot leave it on the other side (its operands are in range)."""
+        if side == "none":
+            self.push(f"({expr})")  # nothing to check: the expression itself, no temporary
+            return
         t = self.temp(expr)
-        if kind in RANGES and side != "none":
+        if kind in RANGES:
             lo, hi = RANGES[kind]
             if side == "high":
                 self.line(f"if {t} > {hi}: f_overflow({kind!r}, {t})")

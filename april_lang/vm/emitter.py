@@ -33,6 +33,31 @@ def is_atom(e: str) -> bool:
         return e.startswith("K[") and e.endswith("]") and e[2:-1].isdigit()
 
 
+def fixed_enclosing_aggregates(prog: Program, code: Code) -> set[tuple[int, int]]:
+    """(depth, slot) of the arrays and records of the procedures enclosing code that no instruction
+    stores into as a whole (a value array parameter, a VAR one, a local array or record)."""
+    out: set[tuple[int, int]] = set()
+    outer: Code | None = code
+    for depth in range(1, code.level):
+        assert outer is not None
+        name, level = outer.name.rpartition(".")[0], outer.level - 1
+        outer = next((c for c in prog.codes if c.name == name and c.level == level), None)
+        if outer is None or outer.level < 1:
+            break
+        stored = {a for op, a, _ in outer.instrs if op in ("STORE_L", "REF_L")}
+        for slot in range(outer.nslots):
+            kind = outer.params[slot] if slot < len(outer.params) else None
+            aggregate = kind in ("agg", "aggref") or outer.local_inits.get(slot, ("", None))[0] == "agg"
+            if aggregate and slot not in stored:
+                out.add((depth, slot))
+    # nested procedures may store into an enclosing variable too
+    for other in prog.codes:
+        for op, a, b in other.instrs:
+            if op in ("STORE_UP", "REF_UP"):
+                out.discard((a - (other.level - code.level), b))
+    return out
+
+
 class Emitter:
     """Lines of one generated function, and the symbolic operand stack."""
 
@@ -72,6 +97,10 @@ class Emitter:
             if kind in ("agg", "aggref") and f"v{slot}" in self.fixed and slot not in self.code.addressed
         }
         self.highs_used: set[str] = set()
+        # arrays and records of enclosing procedures: the list a slot holds never changes once the
+        # procedure has begun (assignment copies into it), so it is fetched once on entry
+        self.fixed_ups = fixed_enclosing_aggregates(prog, self.code)
+        self.ups_used: set[tuple[int, int]] = set()
         # bounds known where the code being written runs: fixed host local -> (lowest, highest)
         self.facts: dict[str, tuple[int, int]] = {}
         self.constant_slots: dict[str, str] = {}  # host locals whose loads are a literal

@@ -31,6 +31,10 @@ class ExpressionOps(Emitter):
         self.push(self.constant_slots.get(name, name))
 
     def op_LOAD_UP(self, a: int, b: int) -> None:
+        if (a, b) in self.fixed_ups:
+            self.ups_used.add((a, b))
+            self.push(f"u{a}_{b}")
+            return
         self.push(f"{self.frame(a)}[{b + 1}]")
 
     def op_LOAD_VP(self, a: int, b: Any) -> None:

@@ -105,6 +105,7 @@ class Translator(StructuredFlow, FlatFlow, ExpressionOps, CheckOps, StatementOps
             names.append("L")
         names += [f"g{slot}" for slot in sorted(self.private_used)]
         names += [self.highs[arr] for arr in sorted(self.highs_used)]
+        names += [f"u{a}_{b}" for a, b in sorted(self.ups_used)]
         if code.level >= 1:
             names += [f"v{s}" for s in range(len(code.params), code.nslots) if s not in code.addressed]
         return list(dict.fromkeys(names))
@@ -166,6 +167,8 @@ class Translator(StructuredFlow, FlatFlow, ExpressionOps, CheckOps, StatementOps
             self.line(f"g{slot} = G[{slot}]")
         for arr in sorted(self.highs_used):
             self.line(f"{self.highs[arr]} = len({arr}) - 1")
+        for a, b in sorted(self.ups_used):
+            self.line(f"u{a}_{b} = {self.frame(a)}[{b + 1}]")
         needs_frame = code.level >= 1 and (code.addressed or code.has_nested)
         if needs_frame:
             self.line(f"L = [{'S' if code.level >= 2 else 'None'}] + [None] * {code.nslots}")
