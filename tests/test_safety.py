@@ -284,8 +284,8 @@ def test_comparing_frames_with_equals_is_a_compile_error(tmp_path):
 def test_a_terminating_signal_stops_the_motion_like_ctrl_c(tmp_path, name):
     src = (
         "MODULE L;\nFROM InOut IMPORT WriteString, WriteLn;\nFROM Robot IMPORT Delay;\nBEGIN\n"
-        '  WriteString("start"); WriteLn;\n  Delay(3000.0)\nEND L.\n'
-    )
+        '  Delay(0.1); WriteString("moving"); WriteLn;\n  Delay(3000.0)\nEND L.\n'
+    )  # "moving" comes once the cell is up and a motion has run: the next one starts at once
     path, trace = tmp_path / "l.april", tmp_path / "l.csv"
     path.write_text(src)
     proc = subprocess.Popen(
@@ -296,8 +296,8 @@ def test_a_terminating_signal_stops_the_motion_like_ctrl_c(tmp_path, name):
     )
     try:
         assert proc.stdout is not None
-        assert proc.stdout.readline() == "start\n"
-        time.sleep(0.5)  # into the Delay's periods
+        assert proc.stdout.readline() == "moving\n"
+        time.sleep(0.2)  # into the second Delay's periods
         proc.send_signal(getattr(signal, name))
         _, err = proc.communicate(timeout=60)
     finally:
