@@ -31,67 +31,59 @@ change it only by adding fields with defaults, so both sides keep working.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Literal, TypeVar, dataclass_transform
+from april_lang.record import dataclass_transform, field, record
 
+TYPE_CHECKING = False  # (not typing's: importing typing costs a start about 2 ms)
 if TYPE_CHECKING:
+    from typing import Any, Literal, TypeVar
+
     from april_lang import types as T
     from april_lang.symbols import ProcSym, VarSym
 
+    N = TypeVar("N", bound=type)
 
-@dataclass(frozen=True, slots=True)
+
 class Pos:
-    """A place in the source: 1-based line and column."""
+    """A place in the source: 1-based line and column. (A plain class with slots: there is one
+    for every token.)"""
 
-    line: int
-    col: int
+    __slots__ = ("line", "col")
+    __match_args__ = ("line", "col")
+
+    def __init__(self, line: int, col: int):
+        self.line = line
+        self.col = col
 
     def __str__(self) -> str:
         return f"{self.line}:{self.col}"
 
+    def __repr__(self) -> str:
+        return f"Pos(line={self.line!r}, col={self.col!r})"
+
+    def __eq__(self, other: object) -> bool:
+        if other.__class__ is not Pos:
+            return NotImplemented
+        assert isinstance(other, Pos)
+        return self.line == other.line and self.col == other.col
+
+    def __hash__(self) -> int:
+        return hash((self.line, self.col))
+
 
 # ---------------------------------------------------------------- node classes
-
-N = TypeVar("N", bound=type)
-_ANNOTATION = object()
-_REQUIRED = object()
 
 
 def annotation(*, init: Literal[False] = False) -> Any:
     """A field the checker fills: None until then, and not an argument of the constructor."""
-    return _ANNOTATION
+    return field(init=False, default=None)
 
 
 @dataclass_transform(eq_default=False, field_specifiers=(annotation,))
 def node(cls: N) -> N:
-    """``@dataclass(eq=False)`` for a node class, at a fraction of its price: the fields in the
-    order declared (the base class's first) make the constructor's arguments, those with a value
-    optional; annotation() fields start as None. repr and pattern matching are a dataclass's.
-
-    (The sixty node classes made by @dataclass cost a process start more than parsing, checking
-    and compiling a short program: dataclasses inspects each class and compiles two functions
-    for it; this compiles one.)
-    """
-    fields = list(getattr(cls, "__match_args__", ()))  # the base class's
-    defaults = dict(getattr(cls, "_defaults", {}))
-    for name in cls.__dict__.get("__annotations__", {}):
-        value = cls.__dict__.get(name, _REQUIRED)
-        if value is _ANNOTATION:
-            setattr(cls, name, None)
-            continue
-        fields.append(name)
-        if value is not _REQUIRED:
-            defaults[name] = value
-    arguments = ", ".join(f"{f}=_{f}" if f in defaults else f for f in fields)
-    body = "".join(f"\n    self.{f} = {f}" for f in fields) or "\n    pass"
-    namespace = {f"_{f}": value for f, value in defaults.items()}
-    exec(f"def __init__(self, {arguments}):{body}", namespace)
-    init = namespace["__init__"]
-    init.__qualname__ = f"{cls.__qualname__}.__init__"
-    setattr(cls, "__init__", init)  # noqa: B010 -- (a class of N, unknown to type checkers)
-    setattr(cls, "__match_args__", tuple(fields))  # noqa: B010
-    setattr(cls, "_defaults", defaults)  # noqa: B010
-    return cls
+    """``@dataclass(eq=False)`` for a node class, at a fraction of its price (record.py): the
+    fields in the order declared (the base class's first) make the constructor's arguments, those
+    with a value optional; annotation() fields start as None and are not shown by repr."""
+    return record(eq=False)(cls)
 
 
 @node

@@ -13,13 +13,13 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Mapping
-from dataclasses import dataclass, field
 from typing import Any, cast
 
 from april_lang import ast as A
 from april_lang import types as T
 from april_lang.errors import CompileErrors, Diagnostic
 from april_lang.loader import ModuleLoader
+from april_lang.record import field, record
 from april_lang.standard import STANDARD
 from april_lang.stdlib.native import ArgInfo, NativeModule
 from april_lang.suggest import interface_names, unexported_name_hint, unknown_name_hint
@@ -42,7 +42,7 @@ MAX_TYPE_SIZE = 64 << 20  # bytes, as type_size counts them (INTEGER 4, REAL 8)
 MAX_WHOLE = 2**64 - 1
 
 
-@dataclass
+@record
 class WithField:
     """A Name that denotes a field of the record of an enclosing WITH."""
 
@@ -50,7 +50,7 @@ class WithField:
     field: T.RecordField
 
 
-@dataclass
+@record
 class UnitInfo:
     """A user module the program imports (its implementation): its body runs before the program's."""
 
@@ -60,7 +60,7 @@ class UnitInfo:
     module: A.Module
 
 
-@dataclass
+@record
 class ModuleInfo:
     """What the checker hands to the compiler besides the annotated tree."""
 
@@ -73,7 +73,7 @@ class ModuleInfo:
     units: list[UnitInfo] = field(default_factory=list)
 
 
-@dataclass
+@record
 class _FileContext:
     """What the checker is in the middle of when it turns to another module's file."""
 

@@ -7,15 +7,15 @@ constants and the native procedures are shared by all Code objects of a Program.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import Any
 
 from april_lang.ast import Pos
+from april_lang.record import field, record
 
 Instr = tuple[str, Any, Any]
 
 
-@dataclass
+@record
 class Code:
     name: str  # qualified name: Outer.Inner
     level: int  # 0: the module body; 1: a procedure of the module; 2: one nested in it, ...
@@ -49,7 +49,7 @@ class Code:
         self.instrs[at] = (op, target, b)
 
 
-@dataclass
+@record
 class NativeProc:
     module: str
     name: str
@@ -57,7 +57,7 @@ class NativeProc:
     has_result: bool = False
 
 
-@dataclass
+@record
 class Program:
     name: str
     filename: str

@@ -13,10 +13,10 @@ from __future__ import annotations
 
 import bisect
 import re
-from dataclasses import dataclass, field
 
 from april_lang.ast import Pos
 from april_lang.errors import Diagnostic
+from april_lang.record import field, record
 
 # What starts a comment, a pragma or a string outside comments.
 _OPENERS = re.compile(r"""\(\*|<\*|['"]""")
@@ -30,7 +30,7 @@ _ILLEGAL_RUN = re.compile(r"""[^A-Za-z0-9\s+\-*/:=&.,;()\[\]{}^#<>|~'"]{2,}""")
 MAX_SCAN_ERRORS = 20  # lexical errors reported at most (as the parser's MAX_ERRORS)
 
 
-@dataclass
+@record
 class Cleaned:
     """The source with comments blanked, and the lexical errors found on the way."""
 

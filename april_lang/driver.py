@@ -10,7 +10,6 @@ from __future__ import annotations
 import io
 import sys
 import threading
-from dataclasses import dataclass, field
 from typing import Any, TextIO
 
 from april_lang.checker import Checker
@@ -27,11 +26,12 @@ from april_lang.errors import (
     format_runtime_error,
 )
 from april_lang.loader import ModuleLoader, search_folders
+from april_lang.record import field, record
 from april_lang.stdlib.native import NativeContext, NativeModule
 from april_lang.vm import InternalError, Machine
 
 
-@dataclass
+@record
 class RunOptions:
     """The options of `april run` that the robot runtime reads (see cli.py)."""
 
@@ -199,7 +199,7 @@ def run_program(prog: Program, ctx: NativeContext, tick: Any = None) -> None:
     Machine(prog, ctx).run(tick)
 
 
-@dataclass
+@record
 class RunResult:
     """What run_source gives: the exit status, the output and the error, if any."""
 

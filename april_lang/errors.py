@@ -9,9 +9,8 @@ errors the chain of APRIL procedure calls, innermost first.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 from april_lang.ast import Pos
+from april_lang.record import field, record
 
 EXIT_OK = 0
 EXIT_COMPILE = 1
@@ -20,7 +19,7 @@ EXIT_RUNTIME = 3
 EXIT_SAFETY = 4
 
 
-@dataclass
+@record
 class Diagnostic:
     """A compile error: where (``pos``, in ``file`` when not the program's) and what."""
 
@@ -49,7 +48,7 @@ class CompileErrors(Exception):
         )
 
 
-@dataclass
+@record
 class CallSite:
     """One frame of the APRIL call chain: the procedure running and where it was."""
 
@@ -58,7 +57,7 @@ class CallSite:
     file: str | None = None  # the module's file, when not the program's
 
 
-@dataclass
+@record
 class AprilRuntimeError(Exception):
     """A runtime check failed (index, range, CASE, division, NIL, overflow, depth, ...)."""
 

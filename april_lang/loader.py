@@ -14,13 +14,14 @@ there is one of that name. The implementation is looked for first beside its def
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
 from pathlib import Path
+
+from april_lang.record import record
 
 IMPLEMENTATION_SUFFIXES = (".mod", ".april")
 
 
-@dataclass
+@record
 class SourceFile:
     path: str  # as it is shown in messages: relative when the folder was given relative
     text: str

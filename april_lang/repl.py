@@ -22,14 +22,13 @@ errors on stderr).
 
 from __future__ import annotations
 
-import dataclasses
 import io
 import os
 import re
 import signal
 import sys
-import tempfile
-from typing import Any, TextIO
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any, TextIO
 
 from april_lang.driver import ReplSession, RunOptions
 from april_lang.errors import (
@@ -37,6 +36,10 @@ from april_lang.errors import (
     EXIT_USAGE,
     CompileErrors,
 )
+from april_lang.record import replace
+
+if TYPE_CHECKING:
+    import tempfile
 
 PROMPT, MORE = "april> ", "  ...> "
 HISTORY_FILE = "~/.april_history"
@@ -64,12 +67,19 @@ class Session(ReplSession):
     """A ReplSession whose robot records a trace (for :trace and :plot) and can be
     interrupted, and which can run a whole program module (:load)."""
 
-    def __init__(self, out: TextIO, err: TextIO, stdin: TextIO | None, options: RunOptions):
+    def __init__(
+        self, out: TextIO, err: TextIO, stdin: TextIO | None, options: RunOptions, trace: Callable[[], str]
+    ):
         super().__init__(out, err, stdin, options)
         self.trace_copy: str | None = None  # :trace FILE while it is on
         make = self.ctx.make_robot
         assert make is not None
-        self.ctx.make_robot = lambda: self.started(make())
+
+        def make_robot() -> Any:
+            options.trace = trace()  # the robot reads its options when it is made
+            return self.started(make())
+
+        self.ctx.make_robot = make_robot
 
     @property
     def robot(self) -> Any:
@@ -228,15 +238,23 @@ class Repl:
         self.stdin, self.out, self.err = stdin, out, err
         self.options = options or RunOptions()
         self.interactive = stdin is sys.stdin and _isatty(stdin) and _isatty(sys.stdout)
-        self.trace_dir = tempfile.TemporaryDirectory(prefix="april-repl-")
+        self.trace_dir: tempfile.TemporaryDirectory[str] | None = None  # made with the first robot
         self.session = self.new_session()
         self.readline: Any = None
         self.reader: Any = None  # a repl_prompt.PromptReader at a terminal that can show it
 
     def new_session(self) -> Session:
         # The robot always records a trace (into a scratch file) so that :plot has something to draw.
-        trace = os.path.join(self.trace_dir.name, "session.csv")
-        return Session(self.out, self.err, self.stdin, dataclasses.replace(self.options, trace=trace))
+        return Session(self.out, self.err, self.stdin, replace(self.options), self.scratch_trace)
+
+    def scratch_trace(self) -> str:
+        """The scratch trace file, in a temporary folder made on the first call (the first robot
+        of the process: a session that moves no robot makes none)."""
+        if self.trace_dir is None:
+            import tempfile
+
+            self.trace_dir = tempfile.TemporaryDirectory(prefix="april-repl-")
+        return os.path.join(self.trace_dir.name, "session.csv")
 
     # ------------------------------------------------------------ the loop
 
@@ -253,7 +271,8 @@ class Repl:
                 signal.signal(signal.SIGINT, signal.SIG_IGN)
             self.session.close()
             self.save_history()
-            self.trace_dir.cleanup()
+            if self.trace_dir is not None:
+                self.trace_dir.cleanup()
             if handling:
                 signal.signal(signal.SIGINT, previous)
         return EXIT_OK

@@ -10,13 +10,14 @@ from __future__ import annotations
 import os
 import re
 import stat
-from dataclasses import dataclass
+
+from april_lang.record import record
 
 MAX_SOURCE_BYTES = 64 * 1024 * 1024  # a program file's size limit
 BOM = "\ufeff"
 
 
-@dataclass
+@record
 class SourceError(Exception):
     """A file that cannot be read as a program; line and col (1-based) when a byte is at fault."""
 

@@ -18,11 +18,11 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Callable
-from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 from april_lang import ast as A
 from april_lang import types as T
+from april_lang.record import record
 from april_lang.types import ERROR, WHOLE, arith_kind, is_char_like, range_of, type_name, type_size
 
 if TYPE_CHECKING:
@@ -32,7 +32,7 @@ if TYPE_CHECKING:
 StdCall = A.Call | A.ProcCall
 
 
-@dataclass(frozen=True)
+@record(frozen=True)
 class Standard:
     """One standard procedure (see the module's docstring)."""
 

@@ -17,7 +17,6 @@ loop does no work for the line.
 from __future__ import annotations
 
 import os
-import shutil
 import threading
 import time
 from collections.abc import Callable
@@ -114,7 +113,10 @@ class StatusLine:
             width = os.get_terminal_size(self.err.fileno()).columns
         except (AttributeError, ValueError, OSError):
             width = 0
-        width = width or shutil.get_terminal_size((80, 24)).columns  # a terminal that tells no size
+        if not width:  # a terminal that tells no size (shutil, with its compressors, only then)
+            import shutil
+
+            width = shutil.get_terminal_size((80, 24)).columns
         try:
             self.err.write(CLEAR + text[: max(10, width - 1)])
             self.err.flush()

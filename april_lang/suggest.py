@@ -7,7 +7,6 @@ finds its name as well as a slip of the fingers (Mvoe)."""
 
 from __future__ import annotations
 
-import difflib
 from collections.abc import Iterable
 
 from april_lang import ast as A
@@ -43,6 +42,8 @@ def closest(name: str, candidates: Iterable[str]) -> list[str]:
     for candidate in sorted(set(candidates)):
         if candidate != name:
             by_lower.setdefault(candidate.lower(), []).append(candidate)
+    import difflib  # here, not at the top: only a run with an error needs it
+
     near = difflib.get_close_matches(name.lower(), list(by_lower), n=MAX_SUGGESTIONS, cutoff=CUTOFF)
     return [original for lower in near for original in by_lower[lower]][:MAX_SUGGESTIONS]
 

@@ -2,14 +2,14 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import Any
 
 from april_lang.ast import Pos
+from april_lang.record import field, record
 from april_lang.types import ProcType, Type
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class Symbol:
     """What a declared name denotes; ``pos`` where it is declared (None: built in)."""
 
@@ -17,7 +17,7 @@ class Symbol:
     pos: Pos | None
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class ConstSym(Symbol):
     """A constant: its type and its value (as the compiler emits it)."""
 
@@ -25,14 +25,14 @@ class ConstSym(Symbol):
     value: Any
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class TypeSym(Symbol):
     """A type name."""
 
     type: Type
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class VarSym(Symbol):
     """A variable or a parameter, in the frame of its module or procedure."""
 
@@ -48,7 +48,7 @@ class VarSym(Symbol):
     native_module: str | None = None  # a read-only variable exported by a native module
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class ProcSym(Symbol):
     """A procedure: declared in the program, in a user module or a native module."""
 
@@ -63,12 +63,12 @@ class ProcSym(Symbol):
     defined_in: str | None = None  # the definition module that declares it, if any
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class StdProcSym(Symbol):
     """A standard procedure (ABS, INC, NEW, ...): the checker handles each by name."""
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class ModuleSym(Symbol):
     """An imported module, for qualified access M.x."""
 
@@ -76,7 +76,7 @@ class ModuleSym(Symbol):
     file: str | None = None  # the definition module's file (None: a built-in module or a local one)
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class Scope:
     """The names declared in a module or a procedure; ``parent`` is the scope around it."""
 

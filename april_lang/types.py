@@ -6,14 +6,15 @@ so type identity is object identity (Modula-2's name equivalence).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
 from typing import Any, cast
+
+from april_lang.record import field, record
 
 INT_MIN, INT_MAX = -(2**31), 2**31 - 1
 CARD_MAX = 2**32 - 1
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class Type:
     """A type; ``name`` is empty for a type that no declaration names."""
 
@@ -26,14 +27,14 @@ class Type:
         return self.name
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class Basic(Type):
     """INTEGER CARDINAL REAL LONGREAL BOOLEAN CHAR BITSET, and the constant kinds."""
 
     kind: str = ""  # "int", "card", "real", "bool", "char", "zz", "rr", "nil", "proc0"
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class Enum(Type):
     """An enumeration ``(a, b, c)``: its values' names, in order (BOOLEAN is one)."""
 
@@ -43,7 +44,7 @@ class Enum(Type):
         return "(" + ", ".join(self.values) + ")"
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class Subrange(Type):
     """``[lo..hi]`` of a base type (a whole-number type, CHAR or an enumeration)."""
 
@@ -57,7 +58,7 @@ class Subrange(Type):
         return f"[{self.lo}..{self.hi}]"
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class Array(Type):
     """``ARRAY index OF elem``: ``length`` elements, the first at index ``lo``."""
 
@@ -70,7 +71,7 @@ class Array(Type):
         return f"ARRAY [{self.lo}..{self.lo + self.length - 1}] OF {self.elem}"
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class OpenArray(Type):
     """``ARRAY OF elem``, the type of an open array parameter."""
 
@@ -80,7 +81,7 @@ class OpenArray(Type):
         return f"ARRAY OF {self.elem}"
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class RecordField:
     """A field of a record: its type and its place among the record's fields."""
 
@@ -89,7 +90,7 @@ class RecordField:
     index: int
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class Record(Type):
     """``RECORD ... END``: its fields by name, in order (variant parts flattened)."""
 
@@ -99,7 +100,7 @@ class Record(Type):
         return "RECORD"
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class SetType(Type):
     """``SET OF base`` (BITSET: base None) over the values ``lo..hi`` of its base."""
 
@@ -111,7 +112,7 @@ class SetType(Type):
         return f"SET OF {self.base}"
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class Pointer(Type):
     """``POINTER TO target`` (target None until a forward reference is resolved)."""
 
@@ -121,7 +122,7 @@ class Pointer(Type):
         return f"POINTER TO {self.target}"
 
 
-@dataclass
+@record
 class Param:
     """A formal parameter of a procedure type: VAR or value, and its type."""
 
@@ -129,7 +130,7 @@ class Param:
     type: Type
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class ProcType(Type):
     """``PROCEDURE (params): result``; result None for a proper procedure."""
 
@@ -142,7 +143,7 @@ class ProcType(Type):
         return f"PROCEDURE ({ps}){res}"
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class Opaque(Type):
     """An opaque type of a native module (FRAME, FORCE, ...) or of a definition module (TYPE T;)."""
 
@@ -155,7 +156,7 @@ class Opaque(Type):
     pointer: bool = False  # of a definition module: a pointer (PIM), so NIL is one of its values
 
 
-@dataclass(eq=False)
+@record(eq=False)
 class StringType(Type):
     """The type of a string constant of the given length (a 1-char string is also a CHAR)."""
 

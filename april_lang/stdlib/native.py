@@ -28,8 +28,9 @@ Calling convention (the VM's side of the contract):
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, field
 from typing import Any, Protocol
+
+from april_lang.record import field, record
 
 
 class Ref(Protocol):
@@ -40,7 +41,7 @@ class Ref(Protocol):
     def set(self, value: Any) -> None: ...
 
 
-@dataclass
+@record
 class ArgInfo:
     """What a native module's compile-time check sees of one actual argument."""
 
@@ -49,7 +50,7 @@ class ArgInfo:
     is_const: bool
 
 
-@dataclass
+@record
 class NativeModule:
     name: str
     interface: str  # DEFINITION MODULE <name>; ... END <name>.
@@ -69,7 +70,7 @@ class NativeModule:
     checks: dict[str, Callable[[list[ArgInfo]], list[tuple[int, str]]]] = field(default_factory=dict)
 
 
-@dataclass
+@record
 class NativeContext:
     """What native procedures may use of the running program's world."""
 

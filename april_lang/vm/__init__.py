@@ -31,13 +31,13 @@ import os
 import sys
 import threading
 from collections.abc import Callable
-from dataclasses import dataclass
 from types import FrameType, TracebackType
 from typing import Any
 
 from april_lang.ast import Pos
 from april_lang.chunk import Program
 from april_lang.errors import EXIT_RUNTIME, AprilRuntimeError, CallSite, Halt
+from april_lang.record import record
 from april_lang.stdlib.native import NativeContext
 from april_lang.vm import support
 from april_lang.vm.support import VMFault, deep_copy
@@ -94,7 +94,7 @@ HELPERS: dict[str, Any] = {
 HELPERS["f_heap"] = f_heap
 
 
-@dataclass
+@record
 class LoadedCode:
     name: str
     positions: list[Pos | None]  # by generated line number - 1

@@ -11,13 +11,12 @@ is reached, a join is written after the code that dominates it, a loop is a ``wh
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
-
 from april_lang.chunk import Code
 from april_lang.opcodes import JUMPS, TERMINATORS
+from april_lang.record import field, record
 
 
-@dataclass
+@record
 class Flow:
     starts: list[int]  # the first instruction of each block, in order
     end: dict[int, int]  # block -> the instruction after its last one
