@@ -34,6 +34,7 @@ ALTER_DRIFT = 1e-4  # rad
 
 _INV_VELOCITY_LIMIT = 1.0 / P.VELOCITY_LIMIT
 _INV_VELOCITY_LIMITS = _INV_VELOCITY_LIMIT.tolist()
+_LOWER, _UPPER = P.LOWER.tolist(), P.UPPER.tolist()
 
 
 def dls_matrix(j: np.ndarray, damping: float = DLS_DAMPING) -> np.ndarray:
@@ -54,6 +55,15 @@ def _within_limits(q: np.ndarray) -> np.ndarray:
     return np.minimum(np.maximum(q, P.LOWER), P.UPPER)
 
 
+def _stepped_within_limits(q: list[float], step: list[float]) -> list[float]:
+    """_within_limits(q + step) in plain floats: the same roundings, at half the cost on six numbers."""
+    out = []
+    for angle, delta, lo, hi in zip(q, step, _LOWER, _UPPER, strict=True):
+        moved = angle + delta
+        out.append(lo if moved < lo else hi if moved > hi else moved)
+    return out
+
+
 class JointServo:
     """Set-point, optional Cartesian twist, and the pybullet motors that follow them.
 
@@ -69,6 +79,8 @@ class JointServo:
     ) -> None:
         self.client, self.body, self.joints, self.tick = client, body, joints, tick
         self.flange_link = flange_link
+        self._target: list[float] = []  # the set-point and its velocity as plain floats (see target)
+        self._target_velocity: list[float] = _ZEROS
         self.target = np.array(q0, dtype=float)
         self.target_velocity = np.zeros(6)
         self.goal = self.target.copy()
@@ -78,15 +90,33 @@ class JointServo:
         self._alter = np.zeros((6, 6))  # J⁺ of the ALTER channel
         self._alter_age = ALTER_REFRESH  # ticks since J⁺ was made: it is due now
         self._alter_drift = 0.0  # rad, at most, any joint of the set-point has moved since
-        self._alter_velocity: np.ndarray | None = None  # J⁺·twist within the limits, while both hold
-        self._alter_velocities: list[float] = _ZEROS  # the same as plain floats
-        self._alter_step = np.zeros(6)  # that times the tick
+        self._alter_velocity: list[float] | None = None  # J⁺·twist within the limits, while both hold
+        self._alter_step = _ZEROS  # that times the tick
         self._alter_stride = 0.0  # and its largest component
         self._path_speed = 0.0  # rad/s along the straight path of a rate-limited move
         self._kp = [SERVO_KP] * 6
         self._kd = [SERVO_KD] * 6
         self._forces = list(P.TORQUE_LIMIT)
         self._send()
+
+    @property
+    def target(self) -> np.ndarray:
+        """The joint set-point, rad. Held as plain floats: the ALTER tick moves it on every
+        tick, elementwise on six numbers, where numpy's per-call cost would dominate."""
+        return np.array(self._target)
+
+    @target.setter
+    def target(self, q: np.ndarray) -> None:
+        self._target = np.asarray(q, dtype=float).tolist()
+
+    @property
+    def target_velocity(self) -> np.ndarray:
+        """The set-point's velocity, rad/s (plain floats within, as target)."""
+        return np.array(self._target_velocity)
+
+    @target_velocity.setter
+    def target_velocity(self, qd: np.ndarray) -> None:
+        self._target_velocity = np.asarray(qd, dtype=float).tolist()
 
     def command(self, q: np.ndarray, qd: np.ndarray | None = None) -> None:
         self.twist = None
@@ -127,7 +157,7 @@ class JointServo:
         set-point; J⁺ made again when due (ALTER_REFRESH, ALTER_DRIFT), q̇* when J⁺ or the
         twist changed (plain floats on the six numbers: numpy's per-call cost dominates)."""
         if self._alter_age >= ALTER_REFRESH or self._alter_drift > ALTER_DRIFT:
-            self._alter = dls_matrix(self.jacobian_at(self.target.tolist()))
+            self._alter = dls_matrix(self.jacobian_at(self._target))
             self._alter_age, self._alter_drift, self._alter_velocity = 0, 0.0, None
         self._alter_age += 1
         if self._alter_velocity is None:
@@ -135,13 +165,13 @@ class JointServo:
             worst = max([abs(v) * k for v, k in zip(qd, _INV_VELOCITY_LIMITS, strict=True)])
             if worst > 1.0:  # scale_to_limits
                 qd = [v / worst for v in qd]
-            self._alter_velocity, self._alter_velocities = np.array(qd), qd
-            self._alter_step = self._alter_velocity * self.tick
-            self._alter_stride = max(map(abs, qd)) * self.tick  # the most any joint moves a tick
+            tick = self.tick
+            self._alter_velocity = self._target_velocity = qd
+            self._alter_step = [v * tick for v in qd]
+            self._alter_stride = max(map(abs, qd)) * tick  # the most any joint moves a tick
         self._alter_drift += self._alter_stride  # a bound on how far the set-point is from J⁺'s
-        self.target = _within_limits(self.target + self._alter_step)
-        self.target_velocity = self._alter_velocity
-        self._send(self._alter_velocities)
+        self._target = _stepped_within_limits(self._target, self._alter_step)
+        self._send()
 
     def _approach_goal(self) -> None:
         """One tick of a straight joint-space move to the goal, at the speed and
@@ -173,16 +203,17 @@ class JointServo:
         )
         return np.array(lin + ang)
 
-    def _send(self, velocities: list[float] | None = None) -> None:
-        """The set-point to the motors; `velocities`: target_velocity as plain floats, if at hand."""
+    def _send(self) -> None:
+        """The set-point to the motors. (Every tick: the arguments go by position, pybullet's
+        keyword parsing costing twice the call.)"""
         pb.setJointMotorControlArray(
             self.body,
             self.joints,
             pb.POSITION_CONTROL,
-            targetPositions=self.target.tolist(),
-            targetVelocities=self.target_velocity.tolist() if velocities is None else velocities,
-            forces=self._forces,
-            positionGains=self._kp,
-            velocityGains=self._kd,
-            physicsClientId=self.client,
+            self._target,  # targetPositions
+            self._target_velocity,  # targetVelocities
+            self._forces,  # forces
+            self._kp,  # positionGains
+            self._kd,  # velocityGains
+            self.client,  # physicsClientId
         )

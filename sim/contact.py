@@ -80,12 +80,13 @@ class Spheres:
     radii: np.ndarray  # (S,), m
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class ContactResult:
     """The wrench the cell applies to the tool (world axes; moment about `origin`).
 
     Held as plain floats (pybullet and the force sensor's arithmetic take them so, every
-    tick); force, torque and origin give them as arrays."""
+    tick); force, torque and origin give them as arrays. Made on every tick in contact, so
+    not frozen (a frozen dataclass's constructor costs three times as much); nobody alters one."""
 
     force_xyz: list[float]
     torque_xyz: list[float]
@@ -194,7 +195,7 @@ def _touch(
     half = obstacles.half_rows[b]
     (lx, ly, lz), (hx, hy, hz) = l, half
     qx, qy, qz = abs(lx) - hx, abs(ly) - hy, abs(lz) - hz
-    ex, ey, ez = max(qx, 0.0), max(qy, 0.0), max(qz, 0.0)
+    ex, ey, ez = 0.0 if 0.0 > qx else qx, 0.0 if 0.0 > qy else qy, 0.0 if 0.0 > qz else qz  # max(q, 0.0)
     outside = math.sqrt(ex**2 + ey**2 + ez**2)
     rows = obstacles.rotation_rows[b]
     if outside > 1e-12:
@@ -373,8 +374,12 @@ class ContactElement:
                 ly = v[0] * dx + v[1] * dy + v[2] * dz
                 lz = w[0] * dx + w[1] * dy + w[2] * dz
                 qx, qy, qz = abs(lx) - hx, abs(ly) - hy, abs(lz) - hz
-                ex, ey, ez = max(qx, 0.0), max(qy, 0.0), max(qz, 0.0)
-                sdf = math.sqrt(ex * ex + ey * ey + ez * ez) + min(max(qx, qy, qz), 0.0)
+                # max(q, 0.0) and min(max(qx, qy, qz), 0.0) written as the builtins decide them
+                # (the same value, signed zeros and NaN included) at a fraction of their calls
+                ex, ey, ez = 0.0 if 0.0 > qx else qx, 0.0 if 0.0 > qy else qy, 0.0 if 0.0 > qz else qz
+                most = qy if qy > qx else qx
+                most = qz if qz > most else most
+                sdf = math.sqrt(ex * ex + ey * ey + ez * ez) + (0.0 if 0.0 < most else most)
                 if sdf < best:
                     best, best_box, best_local = sdf, b, [lx, ly, lz]
             if radius - best > 0.0:

@@ -175,22 +175,15 @@ class SimCell:
             self._step_tick()
 
     def _step_tick(self) -> None:
+        # pybullet's arguments by position here: its keyword parsing costs about a call's worth
         self.servo.tick_update()
         contact = self._contact_wrench(self._state)
         if contact is not None:
-            pb.applyExternalForce(
-                self.arm,
-                self.tool_link,
-                contact.force_xyz,
-                contact.origin_xyz,
-                pb.WORLD_FRAME,
-                physicsClientId=self.client,
-            )
-            pb.applyExternalTorque(
-                self.arm, self.tool_link, contact.torque_xyz, pb.WORLD_FRAME, physicsClientId=self.client
-            )
+            arm, link, client = self.arm, self.tool_link, self.client
+            pb.applyExternalForce(arm, link, contact.force_xyz, contact.origin_xyz, pb.WORLD_FRAME, client)
+            pb.applyExternalTorque(arm, link, contact.torque_xyz, pb.WORLD_FRAME, client)
         self._last_contact = contact
-        pb.stepSimulation(physicsClientId=self.client)
+        pb.stepSimulation(self.client)
         self._ticks += 1
         self._state = self._tool_state()
         slot = self._ticks % (ACCEL_WINDOW + 1)
@@ -199,13 +192,10 @@ class SimCell:
             self._place_tool_visual()
 
     def _tool_state(self) -> tuple:
-        return pb.getLinkState(
-            self.arm,
-            self.tool_link,
-            computeLinkVelocity=1,
-            computeForwardKinematics=1,
-            physicsClientId=self.client,
-        )
+        """The tool link's state with its velocities and forward kinematics made anew (by
+        position: bodyUniqueId, linkIndex, computeLinkVelocity, computeForwardKinematics,
+        physicsClientId)."""
+        return pb.getLinkState(self.arm, self.tool_link, 1, 1, self.client)
 
     def _contact_wrench(self, state: tuple) -> ContactResult | None:
         if not self._contact.may_touch(state[4]):  # the cheap test first: most ticks end here

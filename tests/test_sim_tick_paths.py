@@ -1,0 +1,59 @@
+"""The cell tick's plain-float paths against the numpy forms they replace: the very same floats
+(a last-bit change shows in a trace). docs/performance.md, Control loop, the sim tick."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from sim import puma560 as P
+from sim.arm import _stepped_within_limits, _within_limits, dls_matrix, scale_to_limits
+from sim.simcell import SimCell
+
+
+@pytest.fixture(scope="module")
+def cell():
+    sim = SimCell(seed=0)
+    yield sim
+    sim.close()
+
+
+def test_the_stepped_set_point_is_numpys_sum_within_the_limits():
+    rng = np.random.default_rng(17)
+    span = P.UPPER - P.LOWER
+    for _ in range(2000):
+        q = P.LOWER + rng.uniform(-0.1, 1.1, 6) * span  # some beyond the limits
+        step = rng.normal(0.0, 10.0 ** rng.integers(-8, 0), 6)
+        want = _within_limits(q + step)
+        got = _stepped_within_limits(q.tolist(), step.tolist())
+        assert np.array_equal(np.array(got), want)
+        assert all(type(v) is float for v in got)
+    at_limits = _stepped_within_limits(P.UPPER.tolist(), [0.0] * 6)
+    assert at_limits == P.UPPER.tolist()
+
+
+def test_the_alter_tick_moves_the_set_point_as_its_numpy_form(cell):
+    servo = cell.servo
+    twist = np.array([0.0002, -0.00015, 0.0005, 0.001, -0.0005, 0.00025])  # J⁺ kept 3 ticks at 1×
+    for fast, ticks in ((1.0, 3), (8000.0, 1)):  # within the speed limits, and scaled down to them
+        cell.hold()
+        cell.command_cartesian_velocity(twist * fast)
+        q = servo.target
+        velocity = scale_to_limits(dls_matrix(servo.jacobian_at(q.tolist())) @ (twist * fast))
+        for _ in range(ticks):  # J⁺ made on the first tick, kept while the set-point moves < ALTER_DRIFT
+            servo.tick_update()
+            q = _within_limits(q + velocity * servo.tick)
+            assert np.array_equal(servo.target, q)
+            assert np.array_equal(servo.target_velocity, velocity)
+        limited = np.abs(velocity) / P.VELOCITY_LIMIT
+        assert limited.max() == pytest.approx(1.0) if fast > 1.0 else limited.max() < 1.0
+    cell.hold()
+
+
+def test_the_set_point_reads_back_as_it_was_set(cell):
+    servo = cell.servo
+    q = np.array([0.1, -0.2, 0.3, 1e-17, -0.0, 2.5])
+    servo.target = q
+    assert np.array_equal(servo.target, q)
+    assert isinstance(servo.target, np.ndarray) and servo.target is not servo.target
+    cell.hold()
