@@ -13,7 +13,6 @@ from __future__ import annotations
 import math
 import os
 from collections.abc import Mapping
-from typing import Any, cast
 
 from april_lang import ast as A
 from april_lang import types as T
@@ -34,6 +33,10 @@ from april_lang.symbols import (
     VarSym,
 )
 from april_lang.types import ERROR, WHOLE, is_char_like, type_name, type_size
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
 
 # Resource limits (a program beyond them is a compile error rather than a run that eats the
 # machine's memory): the size of one type (arrays are Python lists of their elements, about
@@ -296,9 +299,7 @@ class Checker:
         for union in self.scope.symbols.values():
             if isinstance(union, TypeSym) and isinstance(union.type, T.Opaque) and union.type.members:
                 union.type.member_types = [
-                    cast(TypeSym, self.scope.symbols[m]).type
-                    for m in union.type.members
-                    if m in self.scope.symbols
+                    type_of(self.scope.symbols[m]) for m in union.type.members if m in self.scope.symbols
                 ]
         modsym.exports = {
             k: v for k, v in self.scope.symbols.items() if v.pos is not None or k in native.constants
@@ -1115,7 +1116,8 @@ class Checker:
                 and isinstance(self.scope.lookup(e.base.name), ModuleSym)
                 and not any(e.base.name in r.fields for r, _ in self.withs)
             ):
-                modsym = cast(ModuleSym, self.scope.lookup(e.base.name))  # a ModuleSym, as tested above
+                modsym = self.scope.lookup(e.base.name)
+                assert isinstance(modsym, ModuleSym)  # as tested above
                 e.base.symbol = modsym
                 sym = modsym.exports.get(e.name)
                 if sym is None:
@@ -1786,6 +1788,12 @@ class Checker:
 
 
 # ------------------------------------------------------------ helpers
+
+
+def type_of(sym: Symbol) -> T.Type:
+    """The type a type name denotes (a union's members are type names)."""
+    assert isinstance(sym, TypeSym)
+    return sym.type
 
 
 def kind_of(t: T.Type) -> str:

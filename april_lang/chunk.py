@@ -7,12 +7,14 @@ constants and the native procedures are shared by all Code objects of a Program.
 
 from __future__ import annotations
 
-from typing import Any
-
 from april_lang.ast import Pos
 from april_lang.record import field, record
 
-Instr = tuple[str, Any, Any]
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
+
+    Instr = tuple[str, Any, Any]  # (named in annotations only)
 
 
 @record

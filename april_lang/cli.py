@@ -12,7 +12,6 @@ import importlib.util
 import os
 import sys
 import warnings
-from typing import TextIO
 
 from april_lang.errors import (
     EXIT_COMPILE,
@@ -25,6 +24,10 @@ from april_lang.errors import (
     format_compile_error,
     format_runtime_error,
 )
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import TextIO
 
 USAGE = """usage: april run FILE [--trace CSV] [--plot PNG] [--replay HTML] [--snapshot PNG] [--gui]
                           [--period MS] [--seed N] [--max-steps N] [--max-instructions N] [--cell TOML]

@@ -7,8 +7,6 @@ Every instruction records the source position it comes from.
 
 from __future__ import annotations
 
-from typing import Any, cast
-
 from april_lang import ast as A
 from april_lang import types as T
 from april_lang.checker import ModuleInfo, UnitInfo, WithField
@@ -16,6 +14,10 @@ from april_lang.chunk import Code, NativeProc, Program
 from april_lang.standard import STANDARD
 from april_lang.symbols import ProcSym, VarSym
 from april_lang.types import arith_kind, range_of
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
 
 CMP_OPS = {"=": "EQ", "#": "NE", "<": "LT", "<=": "LE", ">": "GT", ">=": "GE"}
 NEGATED = {"EQ": "NE", "NE": "EQ", "LT": "GE", "GE": "LT", "GT": "LE", "LE": "GT"}
@@ -277,7 +279,7 @@ class Compiler:
                 self.emit("REF_INDEX_OPEN" if ref and last else "INDEX_OPEN", pos=ix.pos)
             else:
                 op = "REF_INDEX" if ref and last else "INDEX"
-                bt = cast(T.Array, bt)  # an array, the checker made sure
+                assert isinstance(bt, T.Array)  # the checker made sure
                 self.emit(op, bt.lo, bt.lo + bt.length - 1, pos=ix.pos)
             t = bt.elem
 

@@ -10,7 +10,6 @@ from __future__ import annotations
 import io
 import sys
 import threading
-from typing import Any, TextIO
 
 from april_lang.checker import Checker
 from april_lang.chunk import Program
@@ -29,6 +28,10 @@ from april_lang.loader import ModuleLoader, search_folders
 from april_lang.record import field, record
 from april_lang.stdlib.native import NativeContext, NativeModule
 from april_lang.vm import InternalError, Machine
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any, TextIO
 
 
 @record

@@ -21,7 +21,10 @@ from __future__ import annotations
 import re
 from collections.abc import Callable, Iterator
 from copy import copy
-from typing import Any
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
 
 
 class Token(str):

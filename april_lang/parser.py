@@ -30,12 +30,16 @@ import os
 import re
 from copy import copy
 from itertools import islice
-from typing import Any, NamedTuple, cast
 
 from april_lang import ast
 from april_lang.comments import Cleaned, LineIndex, blank_comments
 from april_lang.errors import CompileErrors, Diagnostic
 from april_lang.lalr import Parser, ParserState, Token, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+from april_lang.record import record
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
 
 Item = ast.Import | ast.Decl | ast.Stmt
 
@@ -166,7 +170,8 @@ TERMINAL_WORDS = {
 }
 
 
-class _Repair(NamedTuple):
+@record(frozen=True)
+class _Repair:
     """A change to the parse at an error: drop the last `popped` symbols parsed, then
     read the `inserted` terminals, then the offending token unless `skip`."""
 
@@ -264,7 +269,8 @@ class _SyntaxErrors:
             return
         parser = getattr(error, "parser", None)
         values = parser.parser_state.value_stack if parser is not None else []
-        expected = cast(UnexpectedToken, error).expected  # (an UnexpectedCharacters never ends here)
+        assert isinstance(error, UnexpectedToken)  # (an UnexpectedCharacters never ends here)
+        expected = error.expected
         self.at_end = Diagnostic(self.position(end), _describe_end(expected, values))
         self.diagnostics.append(self.at_end)
 
@@ -605,12 +611,14 @@ def _pos(token: Token) -> ast.Pos:
     return ast.Pos(token.line, token.column)
 
 
-class _Block(NamedTuple):
+@record
+class _Block:
     decls: list[ast.Decl]
     body: list[ast.Stmt] | None
 
 
-class _Export(NamedTuple):
+@record
+class _Export:
     qualified: bool
     names: list[ast.Ident]
 
@@ -895,6 +903,8 @@ def _qualident(designator: ast.Name | ast.Field) -> ast.QualIdent:
     parts = []
     while isinstance(designator, ast.Field):
         parts.append(designator.name)
-        designator = cast("ast.Name | ast.Field", designator.base)  # a set's type name: M.T at most
+        base = designator.base
+        assert isinstance(base, ast.Name | ast.Field)  # a set's type name: M.T at most
+        designator = base
     parts.append(designator.name)
     return ast.QualIdent(designator.pos, parts[::-1])

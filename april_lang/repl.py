@@ -28,7 +28,6 @@ import re
 import signal
 import sys
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any, TextIO
 
 from april_lang.driver import ReplSession, RunOptions
 from april_lang.errors import (
@@ -38,8 +37,10 @@ from april_lang.errors import (
 )
 from april_lang.record import replace
 
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
 if TYPE_CHECKING:
     import tempfile
+    from typing import Any, TextIO
 
 PROMPT, MORE = "april> ", "  ...> "
 HISTORY_FILE = "~/.april_history"

@@ -18,14 +18,16 @@ from __future__ import annotations
 
 import sys
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any
 
 from april_lang import ast as A
 from april_lang import types as T
 from april_lang.record import record
 from april_lang.types import ERROR, WHOLE, arith_kind, is_char_like, range_of, type_name, type_size
 
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
 if TYPE_CHECKING:
+    from typing import Any
+
     from april_lang.checker import Checker
     from april_lang.compiler import Compiler
 

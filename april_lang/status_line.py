@@ -20,7 +20,10 @@ import os
 import threading
 import time
 from collections.abc import Callable
-from typing import Any, TextIO
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any, TextIO
 
 REFRESH = 0.25  # s between redraws (4 Hz)
 FIRST_AFTER = 0.5  # s a motion runs before the line first shows (short motions never flash it)

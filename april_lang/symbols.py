@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 from april_lang.ast import Pos
 from april_lang.record import field, record
 from april_lang.types import ProcType, Type
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
 
 
 @record(eq=False)

@@ -6,9 +6,11 @@ so type identity is object identity (Modula-2's name equivalence).
 
 from __future__ import annotations
 
-from typing import Any, cast
-
 from april_lang.record import field, record
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
 
 INT_MIN, INT_MAX = -(2**31), 2**31 - 1
 CARD_MAX = 2**32 - 1
@@ -183,9 +185,13 @@ LONGINT = Basic("LONGINT", "int")
 def base_of(t: Type) -> Type:
     """The host type of a subrange (and the full type of an opaque type inside its implementation);
     other types are their own base."""
-    while isinstance(t, Subrange) or (isinstance(t, Opaque) and t.full is not None):
-        t = t.base if isinstance(t, Subrange) else cast(Type, t.full)
-    return t
+    while True:
+        if isinstance(t, Subrange):
+            t = t.base
+        elif isinstance(t, Opaque) and t.full is not None:
+            t = t.full
+        else:
+            return t
 
 
 def is_integer(t: Type) -> bool:

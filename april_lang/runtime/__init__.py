@@ -6,9 +6,11 @@ robot call: the default simulated cell (sim/simcell.py) behind a ``Robot``.
 
 from __future__ import annotations
 
-from typing import Any
-
 from april_lang.runtime.errors import RuntimeFault
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
 
 
 def make_robot(ctx: Any, options: Any) -> Any:

@@ -8,7 +8,11 @@ from __future__ import annotations
 
 from april_lang.runtime import frames as F
 from april_lang.stdlib import args as A
-from april_lang.stdlib.native import NativeContext, NativeModule, Ref
+from april_lang.stdlib.native import NativeContext, NativeModule
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from april_lang.stdlib.native import Ref
 
 INTERFACE = """
 DEFINITION MODULE Frames;

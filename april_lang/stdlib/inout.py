@@ -2,10 +2,14 @@
 
 from __future__ import annotations
 
-from typing import Any
-
 from april_lang.runtime.errors import RuntimeFault
-from april_lang.stdlib.native import NativeContext, NativeModule, Ref
+from april_lang.stdlib.native import NativeContext, NativeModule
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
+
+    from april_lang.stdlib.native import Ref
 
 INTERFACE = """
 DEFINITION MODULE InOut;

@@ -28,17 +28,19 @@ Calling convention (the VM's side of the contract):
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any, Protocol
 
 from april_lang.record import field, record
 
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any, Protocol
 
-class Ref(Protocol):
-    """A VAR parameter as a native procedure sees it."""
+    class Ref(Protocol):
+        """A VAR parameter as a native procedure sees it (the modules name it in annotations only)."""
 
-    def get(self) -> Any: ...
+        def get(self) -> Any: ...
 
-    def set(self, value: Any) -> None: ...
+        def set(self, value: Any) -> None: ...
 
 
 @record

@@ -5,7 +5,11 @@ from __future__ import annotations
 import math
 
 from april_lang.stdlib.inout import field, read_token
-from april_lang.stdlib.native import NativeContext, NativeModule, Ref
+from april_lang.stdlib.native import NativeContext, NativeModule
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from april_lang.stdlib.native import Ref
 
 INTERFACE = """
 DEFINITION MODULE RealInOut;

@@ -14,7 +14,11 @@ import numpy as np
 
 from april_lang.runtime import values as V
 from april_lang.stdlib import args as A
-from april_lang.stdlib.native import ArgInfo, NativeContext, NativeModule, Ref
+from april_lang.stdlib.native import ArgInfo, NativeContext, NativeModule
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from april_lang.stdlib.native import Ref
 
 INTERFACE = """
 DEFINITION MODULE Robot;

@@ -6,7 +6,11 @@ and can be called directly, where they count the bytes in use."""
 
 from __future__ import annotations
 
-from april_lang.stdlib.native import NativeContext, NativeModule, Ref
+from april_lang.stdlib.native import NativeContext, NativeModule
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from april_lang.stdlib.native import Ref
 
 INTERFACE = """
 DEFINITION MODULE Storage;

@@ -32,7 +32,6 @@ import sys
 import threading
 from collections.abc import Callable
 from types import FrameType, TracebackType
-from typing import Any
 
 from april_lang.ast import Pos
 from april_lang.chunk import Program
@@ -42,6 +41,10 @@ from april_lang.stdlib.native import NativeContext
 from april_lang.vm import support
 from april_lang.vm.support import VMFault, deep_copy
 from april_lang.vm.translator import Translator
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
 
 MAX_DEPTH = 10000  # APRIL calls deeper than this end in a runtime error
 

@@ -5,10 +5,13 @@ source position of the call, a procedure value is checked for NIL."""
 from __future__ import annotations
 
 import re
-from typing import Any
 
 from april_lang.chunk import Code
 from april_lang.vm.emitter import Emitter
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
 
 NAMED_SLOT = re.compile(r"(g|v)(\d+)|G\[(\d+)\]|L\[(\d+)\]")
 

@@ -7,10 +7,12 @@ operand is a constant known to pass is left out."""
 
 from __future__ import annotations
 
-from typing import Any
-
 from april_lang.vm.emitter import Emitter
 from april_lang.vm.support import RANGES
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
 
 INFINITE = 2**63
 

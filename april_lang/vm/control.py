@@ -7,9 +7,11 @@ one (flat.py) it sets the block number ``pc`` and goes on, loops or leaves (``ac
 
 from __future__ import annotations
 
-from typing import Any
-
 from april_lang.vm.emitter import Emitter
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
 
 
 class ControlOps(Emitter):

@@ -11,11 +11,14 @@ one line of host code. Expressions that a store could change are evaluated into 
 from __future__ import annotations
 
 import math
-from typing import Any
 
 from april_lang.ast import Pos
 from april_lang.chunk import Code, Program
 from april_lang.vm.support import is_flat
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
 
 
 def is_atom(e: str) -> bool:

@@ -3,9 +3,11 @@ loads and references to variables, fields, comparisons, Boolean and set operator
 
 from __future__ import annotations
 
-from typing import Any
-
 from april_lang.vm.emitter import Emitter
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
 
 
 class ExpressionOps(Emitter):

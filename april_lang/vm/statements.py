@@ -4,10 +4,12 @@ the pending loads it could change have been evaluated (``flush``)."""
 
 from __future__ import annotations
 
-from typing import Any
-
 from april_lang.vm.emitter import Emitter
 from april_lang.vm.support import cells, is_flat
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
 
 
 class StatementOps(Emitter):

@@ -12,12 +12,15 @@ is used instead).
 from __future__ import annotations
 
 import re
-from typing import Any
 
 from april_lang.opcodes import TERMINATORS
 from april_lang.vm.bounds import INFINITE, FlowBounds
 from april_lang.vm.control import ControlOps
 from april_lang.vm.structure import Flow
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
 
 # A long body is written as several host functions of about this many lines, each ending in a tail
 # call of the next: the host compiler's memory grows with the size of one function (a 200,000-line

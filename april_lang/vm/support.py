@@ -9,9 +9,12 @@ these functions run only once a check has failed, or for operations that are rar
 from __future__ import annotations
 
 import math
-from typing import Any
 
 from april_lang.errors import EXIT_RUNTIME, Halt
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
 
 INT_MIN, INT_MAX, CARD_MAX = -(2**31), 2**31 - 1, 2**32 - 1
 
