@@ -11,7 +11,7 @@ no part of repr or ``==`` (the AST's annotations).
 Why not @dataclass: importing dataclasses imports inspect, ast, dis and tokenize (about 5 ms),
 and each class it makes costs two compiled functions and a look at its signature; a process
 start pays that before the first line of a program is read. This compiles one function, the
-constructor, per class.
+constructor, per class, and that on the class's first instance.
 """
 
 from __future__ import annotations
@@ -64,6 +64,35 @@ def _make(cls: C, eq: bool, frozen: bool) -> C:
                 delattr(cls, name)  # as @dataclass: the instance has it, the class not
         spec[name] = value
     fields = tuple(f for f, v in spec.items() if not (isinstance(v, Field) and not v.init))
+    setattr(cls, "__init__", _first_init(cls, spec, fields, frozen))  # noqa: B010 -- (a class of C)
+    setattr(cls, "__match_args__", fields)  # noqa: B010
+    setattr(cls, "_record_fields", spec)  # noqa: B010
+    if "__repr__" not in cls.__dict__:
+        setattr(cls, "__repr__", _repr)  # noqa: B010
+    if eq and "__eq__" not in cls.__dict__:
+        setattr(cls, "__eq__", _eq)  # noqa: B010
+        setattr(cls, "__hash__", _hash if frozen else None)  # noqa: B010
+    if frozen:
+        setattr(cls, "__setattr__", _frozen)  # noqa: B010
+        setattr(cls, "__delattr__", _frozen)  # noqa: B010
+    return cls
+
+
+def _first_init(cls: type, spec: dict[str, object], fields: tuple[str, ...], frozen: bool) -> Any:
+    """A constructor that makes the class's own on its first call and hands over to it: compiling
+    the constructor is most of what a record class costs, and a start makes all the classes of its
+    modules but instances of few of them."""
+
+    def __init__(self: Any, *args: Any, **kwargs: Any) -> None:
+        init = _compile_init(cls, spec, fields, frozen)
+        setattr(cls, "__init__", init)  # noqa: B010
+        init(self, *args, **kwargs)
+
+    return __init__
+
+
+def _compile_init(cls: type, spec: dict[str, object], fields: tuple[str, ...], frozen: bool) -> Any:
+    """``def __init__(self, a, b=_b, c=_REQUIRED): self.a = a ...`` for the fields of a record."""
     namespace: dict[str, object] = {"_REQUIRED": _REQUIRED, "_set": object.__setattr__}
     arguments, body = [], []
     for f in fields:
@@ -81,18 +110,7 @@ def _make(cls: C, eq: bool, frozen: bool) -> C:
     exec(f"def __init__(self, {', '.join(arguments)}):\n    " + ("\n    ".join(body) or "pass"), namespace)
     init: Any = namespace["__init__"]
     init.__qualname__ = f"{cls.__qualname__}.__init__"
-    setattr(cls, "__init__", init)  # noqa: B010 -- (a class of C, unknown to type checkers)
-    setattr(cls, "__match_args__", fields)  # noqa: B010
-    setattr(cls, "_record_fields", spec)  # noqa: B010
-    if "__repr__" not in cls.__dict__:
-        setattr(cls, "__repr__", _repr)  # noqa: B010
-    if eq and "__eq__" not in cls.__dict__:
-        setattr(cls, "__eq__", _eq)  # noqa: B010
-        setattr(cls, "__hash__", _hash if frozen else None)  # noqa: B010
-    if frozen:
-        setattr(cls, "__setattr__", _frozen)  # noqa: B010
-        setattr(cls, "__delattr__", _frozen)  # noqa: B010
-    return cls
+    return init
 
 
 def replace(obj: R, **changes: Any) -> R:
