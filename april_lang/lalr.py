@@ -20,7 +20,6 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable, Iterator
-from copy import copy
 
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
 if TYPE_CHECKING:
@@ -167,7 +166,7 @@ class LexerThread:
         return self.lexer.lex(self.state)
 
     def __copy__(self) -> LexerThread:
-        return LexerThread(self.lexer, copy(self.state))
+        return LexerThread(self.lexer, self.state.__copy__())
 
 
 # ---------------------------------------------------------------- the automaton

@@ -28,7 +28,6 @@ from __future__ import annotations
 import functools
 import os
 import re
-from copy import copy
 from itertools import islice
 
 from april_lang import ast
@@ -378,6 +377,8 @@ def _opens_block(value: Any) -> bool:
 
 def _lookahead(error: UnexpectedToken, count: int) -> list[str]:
     """The kinds of the (at most count) tokens after the offending one; $END if the input ends."""
+    from copy import copy  # (here: only a syntax error looks ahead; the import costs a start 0.6 ms)
+
     assert error.parser is not None
     thread = copy(error.parser.lexer_thread)
     kinds: list[str] = []
