@@ -14,7 +14,6 @@ there is one of that name. The implementation is looked for first beside its def
 from __future__ import annotations
 
 import os
-from pathlib import Path
 
 from april_lang.record import record
 
@@ -52,7 +51,8 @@ class ModuleLoader:
         if path in self.read_files:
             return self.read_files[path]
         try:
-            text = Path(path).read_text(encoding="utf-8")
+            with open(path, encoding="utf-8") as f:  # (not pathlib: 5 ms of imports at every start)
+                text = f.read()
         except (OSError, UnicodeDecodeError) as e:
             return f"cannot read {path}: {e}"
         self.read_files[path] = SourceFile(path, text)

@@ -40,6 +40,16 @@ def commands() -> dict[str, tuple[list[str], str]]:
     }
 
 
+def editable_install() -> bool:
+    """april_lang installed editable (pip install -e): its finder is imported by site into every
+    process of the interpreter, `python -c pass` too, which flatters every ratio (about 10 ms of
+    imports, pathlib and urllib among them, on the floor); the README installs it regularly."""
+    import sysconfig
+
+    site = Path(sysconfig.get_paths()["purelib"])
+    return any(site.glob("__editable__*april_lang*")) or any(site.glob("__editable__*april-lang*"))
+
+
 def environment() -> dict[str, str]:
     env = dict(os.environ)
     env.pop("PYTHONDONTWRITEBYTECODE", None)  # a user's machine caches bytecode
@@ -96,6 +106,9 @@ def main() -> int:
     worst = max(medians["hello"], medians["repl"]) / floor
     verdict = "ok" if worst <= BAR else "over"
     print(f"hello and repl at most {worst:.2f}x python -c pass (bar {BAR:.0f}x): {verdict}")
+    if editable_install():
+        print("note: an editable install (pip install -e): the floor pays its finder's imports, so these")
+        print("ratios are lower than a regular install's (pip install .); measure in one of those")
     if args.profile:
         print("\nimports of `april run hello.april` (python -X importtime), costliest first:")
         print(f"{'cumulative ms':>14} {'self ms':>8}  module")

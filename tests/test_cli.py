@@ -35,6 +35,22 @@ def test_run_ok(tmp_path):
     assert main("run", write(tmp_path, HELLO)) == (0, "hi\n", "")
 
 
+@pytest.mark.parametrize("file", ["p.april", "dir/q.mod", "x"])
+def test_a_plain_run_gets_the_namespace_argparse_makes(file):
+    """`april run FILE` skips argparse (cli.plain_run): its namespace must be what the parser of
+    cli_options makes of the same command line, every option at its default."""
+    from april_lang.cli_options import make_parser
+
+    assert vars(cli.plain_run(["run", file])) == vars(make_parser("run").parse_args(["run", file]))
+
+
+@pytest.mark.parametrize(
+    "argv", [["run"], ["run", "-h"], ["run", "p.april", "--seed", "1"], ["check", "p.april"]]
+)
+def test_anything_more_than_a_plain_run_goes_through_argparse(argv):
+    assert cli.plain_run(argv) is None
+
+
 def test_check_ok_and_compile_error_format(tmp_path):
     assert main("check", write(tmp_path, HELLO))[0] == 0
     path = write(tmp_path, HELLO.replace('WriteString("hi")', "WriteString(x)"))
