@@ -1,7 +1,8 @@
-"""The stability guard against every robot program of programs/: periods 1, 4, 28 ms, seeds 1-3.
+"""The stability guard and the stall watch against every robot program of programs/: periods 1, 4,
+28 ms, seeds 1-3.
 
 Each program runs as `april run` does (with its NAME.args, the period and seed overridden),
-and a run counts as a false alarm when it ends with an Unstable stop. The programs that are
+and a run counts as a false alarm when it ends with an Unstable or a Stalled stop. The programs that are
 meant to stop (overforce, out_of_reach) stop as their NAME.status says, and those are
 reported, not counted. Prints one row per program and period (the statuses over the seeds)
 and the count of false alarms (the bar: none).
@@ -69,11 +70,11 @@ def main() -> None:
     for (program, period, seed), (status, message) in zip(jobs, results, strict=True):
         expected = program.with_suffix(".status")
         wanted = int(expected.read_text()) if expected.exists() else 0
-        unstable = "Unstable" in message
-        false_alarms += unstable
-        mark = "ok" if status == wanted and not unstable else "UNEXPECTED"
+        alarm = "Unstable" in message or "Stalled" in message
+        false_alarms += alarm
+        mark = "ok" if status == wanted and not alarm else "UNEXPECTED"
         print(f"{program.stem:>18} {period:>3} ms seed {seed}: exit {status} {mark} {message}", flush=True)
-    print(f"false alarms (Unstable stops): {false_alarms} of {len(jobs)} runs (bar: 0)")
+    print(f"false alarms (Unstable or Stalled stops): {false_alarms} of {len(jobs)} runs (bar: 0)")
 
 
 if __name__ == "__main__":
