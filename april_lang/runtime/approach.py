@@ -80,7 +80,10 @@ class SpeedCap:
 
     def clock(self, s: float, ds: float) -> float:
         """The factor (0, 1] on the motion's clock at s moving at ds/dt, so the tip keeps to the cap."""
-        speed = ds * float(np.interp(s, self.s, self.rate))
+        return self.factor(s, ds * float(np.interp(s, self.s, self.rate)))
+
+    def factor(self, s: float, speed: float) -> float:
+        """The factor (0, 1] on a tip speed (m/s) at s that keeps it to the cap."""
         if speed <= self.lowest:
             return 1.0
         cap = float(np.interp(s, self.s, self.cap))
@@ -187,10 +190,9 @@ class LineCap:
         world) holding the tip at `tip` (homogeneous, in the flange)."""
         if speed <= self.cap.lowest:
             return 1.0
-        at = (flange @ tip)[:3]
-        s = float(np.clip((at - self.start) @ self.span / (self.span @ self.span), 0.0, 1.0))
-        cap = float(np.interp(s, self.cap.s, self.cap.cap))
-        return 1.0 if speed <= cap else max(cap / speed, 1e-3)
+        along = (flange @ tip)[:3] - self.start
+        s = float(np.clip(along @ self.span / (self.span @ self.span), 0.0, 1.0))
+        return self.cap.factor(s, speed)
 
 
 def path_length(points: np.ndarray) -> float:
