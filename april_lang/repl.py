@@ -388,37 +388,32 @@ class Repl:
         self.say(f"tracing the following motions to {path}" if path else "trace stopped")
 
     def plot(self, path: str) -> None:
-        from april_lang.runtime.errors import RuntimeFault
         from april_lang.runtime.plot import plot_trace
+
+        self.draw_trace("plot", path, plot_trace)
+
+    def replay(self, path: str) -> None:
+        from april_lang.runtime.replay import write_replay
+
+        self.draw_trace("replay", path, write_replay)
+
+    def draw_trace(self, what: str, path: str, draw) -> None:
+        """:plot and :replay: draw(trace, path, run_info) from the session's trace so far."""
+        from april_lang.runtime.errors import RuntimeFault
 
         robot = self.session.robot
         if robot is None or robot.trace is None:
-            self.err.write("april: nothing to plot yet: no motion has run in this session\n")
+            self.err.write(f"april: nothing to {what} yet: no motion has run in this session\n")
             return
         robot.trace.flush()
         try:
-            plot_trace(robot.trace.path, path, robot.run_info())
+            draw(robot.trace.path, path, robot.run_info())
         except RuntimeFault as e:
             self.err.write(f"april: {e.message}\n")
         except OSError as e:
             self.err.write(f"april: {path}: cannot write: {e.strerror}\n")
         else:
-            self.say(f"plot written to {path}")
-
-    def replay(self, path: str) -> None:
-        from april_lang.runtime.replay import write_replay
-
-        robot = self.session.robot
-        if robot is None or robot.trace is None:
-            self.err.write("april: nothing to replay yet: no motion has run in this session\n")
-            return
-        robot.trace.flush()
-        try:
-            write_replay(robot.trace.path, path, robot.run_info())
-        except OSError as e:
-            self.err.write(f"april: {path}: cannot write: {e.strerror}\n")
-        else:
-            self.say(f"replay written to {path}")
+            self.say(f"{what} written to {path}")
 
     def say(self, text: str) -> None:
         """A confirmation, shown at a terminal only (scripted sessions print only the program's output)."""
