@@ -31,6 +31,7 @@ change it only by adding fields with defaults, so both sides keep working.
 
 from __future__ import annotations
 
+from april_lang.position import Pos  # (its own module: the VM and the messages need no AST)
 from april_lang.record import dataclass_transform, field, record
 
 TYPE_CHECKING = False  # (not typing's: importing typing costs a start about 2 ms)
@@ -41,33 +42,6 @@ if TYPE_CHECKING:
     from april_lang.symbols import ProcSym, VarSym
 
     N = TypeVar("N", bound=type)
-
-
-class Pos:
-    """A place in the source: 1-based line and column. (A plain class with slots: there is one
-    for every token.)"""
-
-    __slots__ = ("line", "col")
-    __match_args__ = ("line", "col")
-
-    def __init__(self, line: int, col: int):
-        self.line = line
-        self.col = col
-
-    def __str__(self) -> str:
-        return f"{self.line}:{self.col}"
-
-    def __repr__(self) -> str:
-        return f"Pos(line={self.line!r}, col={self.col!r})"
-
-    def __eq__(self, other: object) -> bool:
-        if other.__class__ is not Pos:
-            return NotImplemented
-        assert isinstance(other, Pos)
-        return self.line == other.line and self.col == other.col
-
-    def __hash__(self) -> int:
-        return hash((self.line, self.col))
 
 
 # ---------------------------------------------------------------- node classes

@@ -7,7 +7,7 @@ constants and the native procedures are shared by all Code objects of a Program.
 
 from __future__ import annotations
 
-from april_lang.ast import Pos
+from april_lang.position import Pos
 from april_lang.record import field, record
 
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)

@@ -9,7 +9,7 @@ errors the chain of APRIL procedure calls, innermost first.
 
 from __future__ import annotations
 
-from april_lang.ast import Pos
+from april_lang.position import Pos
 from april_lang.record import field, record
 
 EXIT_OK = 0

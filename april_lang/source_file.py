@@ -8,7 +8,6 @@ regular files are read; a byte that is not UTF-8 is reported with its line and c
 from __future__ import annotations
 
 import os
-import re
 import stat
 
 from april_lang.record import record
@@ -68,9 +67,11 @@ def decode(data: bytes) -> str:
     return text[1:] if text.startswith(BOM) else text
 
 
-PROGRAM_START = re.compile(r"\s*(?:\(\*.*?\*\)\s*)*(?:IMPLEMENTATION\s+)?MODULE\b", re.S)
+PROGRAM_START = r"\s*(?:\(\*.*?\*\)\s*)*(?:IMPLEMENTATION\s+)?MODULE\b"
 
 
 def looks_like_a_program(text: str) -> bool:
     """Does the text begin, after blanks and comments, as a program module does?"""
-    return PROGRAM_START.match(text) is not None
+    import re  # (with enum: 3 ms of every start, for the REPL's :load only)
+
+    return re.match(PROGRAM_START, text, re.S) is not None

@@ -17,13 +17,15 @@ loop does no work for the line.
 from __future__ import annotations
 
 import os
-import threading
 import time
-from collections.abc import Callable
 
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
 if TYPE_CHECKING:
+    from collections.abc import Callable
     from typing import Any, TextIO
+
+# threading is imported by the line itself: a run whose standard error is no terminal (or that
+# never makes a line) does not pay its import (about 1.5 ms, with functools).
 
 REFRESH = 0.25  # s between redraws (4 Hz)
 FIRST_AFTER = 0.5  # s a motion runs before the line first shows (short motions never flash it)
@@ -46,6 +48,8 @@ class StatusLine:
     its first use)."""
 
     def __init__(self, err: TextIO, robot_of: Callable[[], Any]):
+        import threading
+
         self.err = err  # the real standard error
         self.robot_of = robot_of
         self.lock = threading.Lock()
@@ -59,11 +63,15 @@ class StatusLine:
         self.clock: list[tuple[float, float]] = []  # (wall, simulated) samples of the last RATE_WINDOW
 
     def start(self) -> None:
+        import threading
+
         self.thread = threading.Thread(target=self.run, name="april-status", daemon=True)
         self.thread.start()
 
     def stop(self) -> None:
         """No more redraws; the line cleared. Safe to call twice."""
+        import threading
+
         self.stopped.set()
         if self.thread is not None and self.thread is not threading.current_thread():
             self.thread.join()

@@ -9,9 +9,13 @@ loads numpy or the simulator.
 from __future__ import annotations
 
 import importlib
-from collections.abc import Iterator, Mapping
+from _collections_abc import Mapping  # collections.abc's own (which imports collections: 2 ms)
 
 from april_lang.stdlib.native import NativeModule
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from collections.abc import Iterator
 
 # Module name -> the Python module whose MODULE attribute is its NativeModule.
 MODULE_FILES = {

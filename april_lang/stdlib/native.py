@@ -27,12 +27,11 @@ Calling convention (the VM's side of the contract):
 
 from __future__ import annotations
 
-from collections.abc import Callable
-
 from april_lang.record import field, record
 
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
 if TYPE_CHECKING:
+    from collections.abc import Callable
     from typing import Any, Protocol
 
     class Ref(Protocol):
