@@ -7,11 +7,10 @@ No Python traceback ever reaches the user: an internal failure is reported as an
 
 from __future__ import annotations
 
-import importlib.util
+import io
 import os
 import sys
 import warnings
-from types import SimpleNamespace
 
 from april_lang.errors import (
     EXIT_COMPILE,
@@ -67,7 +66,20 @@ def plain_run(argv: list[str]) -> argparse.Namespace | None:
         "replay": None, "max_instructions": None, "gui": False, "period": 28, "seed": 0,
         "max_steps": None, "cell": None, "includes": [],
     }  # fmt: skip
-    return SimpleNamespace(**defaults)  # type: ignore[return-value]
+    return PlainArgs(defaults)  # type: ignore[return-value]
+
+
+def module_installed(name: str) -> bool:
+    import importlib.util  # (3 ms of imports a plain run need not pay)
+
+    return importlib.util.find_spec(name) is not None
+
+
+class PlainArgs:
+    """The namespace of plain_run (types.SimpleNamespace's import: 0.3 ms)."""
+
+    def __init__(self, values: dict[str, object]):
+        self.__dict__.update(values)
 
 
 def version() -> str:
@@ -146,7 +158,15 @@ def report_compile_errors(path: str, source: str, e: CompileErrors, err: TextIO)
 
 
 def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO, stdin: TextIO) -> int:
-    from april_lang.driver import Output, RunOptions, compile_source, make_context, write_warnings
+    from april_lang import program_cache
+    from april_lang.driver import (
+        Output,
+        RunOptions,
+        compile_source,
+        make_context,
+        module_loader,
+        write_warnings,
+    )
     from april_lang.vm import InternalError, Machine
 
     check_cell_options(args)
@@ -156,23 +176,32 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO, stdin: TextIO) -
             raise UsageError(f"--{opt} needs a file name")
         if value:
             check_output_path(f"--{opt}", value)
-    if args.plot and importlib.util.find_spec("matplotlib") is None:
+    if args.plot and not module_installed("matplotlib"):
         raise UsageError("--plot needs matplotlib, which is not installed: pip install 'april-lang[plot]'")
+    if args.max_instructions is not None and args.max_instructions < 1:
+        raise UsageError(f"--max-instructions must be a positive number, found {args.max_instructions}")
     source = read_source(args.file)
-    warnings: list[Diagnostic] = []
-    try:
-        prog = compile_source(source, args.file, includes=args.includes, warnings=warnings)
-    except CompileErrors as e:
-        write_warnings(err, args.file, source, warnings)
-        return report_compile_errors(args.file, source, e, err)
-    write_warnings(err, args.file, source, warnings)
+    loader = module_loader(args.file, args.includes)
+    budget = args.max_instructions is not None  # the translation counts instructions
+    cached = program_cache.load(args.file, source, loader, budget)
+    if cached is not None:
+        err.write(cached.warnings)
+        prog = cached.program
+    else:
+        warnings: list[Diagnostic] = []
+        try:
+            prog = compile_source(source, args.file, warnings=warnings, loader=loader)
+        except CompileErrors as e:
+            write_warnings(err, args.file, source, warnings)
+            return report_compile_errors(args.file, source, e, err)
+        printed = io.StringIO()
+        write_warnings(printed, args.file, source, warnings)
+        err.write(printed.getvalue())
     options = RunOptions(
         args.trace, args.plot, args.snapshot, args.gui, args.period, args.seed, args.max_steps, args.cell,
         replay=args.replay, program=args.file,
     )  # fmt: skip
     options.params = parse_params(args.params)
-    if args.max_instructions is not None and args.max_instructions < 1:
-        raise UsageError(f"--max-instructions must be a positive number, found {args.max_instructions}")
     options.max_instructions = args.max_instructions
     if args.gui:
         out = stdout_apart_from_pybullet(out)
@@ -188,7 +217,10 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO, stdin: TextIO) -
             live.line.robot_of = lambda: ctx.robot_instance
             live.line.start()
         try:
-            Machine(prog, ctx).run(output.flush)
+            machine = Machine(prog, ctx, cached.compiled if cached is not None else None)
+            if cached is None:
+                program_cache.store(args.file, source, loader, budget, printed.getvalue(), machine)
+            machine.run(output.flush)
         finally:
             if live is not None:
                 live.line.stop()
@@ -260,16 +292,13 @@ def catch_termination() -> dict[int, object]:
     """SIGTERM and SIGHUP end a run as Ctrl-C does: the arm stopped, the trace's last row and
     status written, a message, exit status 3. Only the main thread can set handlers; elsewhere
     (a run inside a test's thread) nothing changes. Returns the handlers to put back."""
-    import signal
-    import threading
+    import _signal  # (the signal module is this and enums: enum's import costs a start 1 ms)
 
     from april_lang.vm import terminated_by
 
-    if threading.current_thread() is not threading.main_thread():
-        return {}
     previous: dict[int, object] = {}
     for name in TERMINATING:
-        signum = getattr(signal, name, None)
+        signum = getattr(_signal, name, None)
         if signum is None:
             continue
         kind = terminated_by(name)
@@ -277,15 +306,18 @@ def catch_termination() -> dict[int, object]:
         def handler(_signum: int, _frame: object, kind: type[BaseException] = kind) -> None:
             raise kind()
 
-        previous[signum] = signal.signal(signum, handler)
+        try:
+            previous[signum] = _signal.signal(signum, handler)
+        except ValueError:  # not the main thread
+            break
     return previous
 
 
 def restore_signals(previous: dict[int, object]) -> None:
-    import signal
+    import _signal
 
     for signum, handler in previous.items():
-        signal.signal(signum, handler)  # type: ignore[arg-type]
+        _signal.signal(signum, handler)
 
 
 def stdout_apart_from_pybullet(out: TextIO) -> TextIO:
@@ -422,7 +454,7 @@ def cmd_sweep(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     workers = args.jobs if args.jobs is not None else sweep.default_workers()
     if workers < 1 or args.timeout <= 0 or (args.max_steps is not None and args.max_steps < 1):
         raise UsageError("-j, --max-steps and --timeout need a positive number")
-    if args.plot and importlib.util.find_spec("matplotlib") is None:
+    if args.plot and not module_installed("matplotlib"):
         raise UsageError("--plot needs matplotlib, which is not installed: pip install 'april-lang[plot]'")
     for option, path in (("-o", args.out), ("--plot", args.plot)):
         if path:

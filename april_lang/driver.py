@@ -7,13 +7,10 @@ run_source(source, ...)                          both, for tests: returns a RunR
 
 from __future__ import annotations
 
+import _thread
 import io
 import sys
-import threading
 
-from april_lang.checker import Checker
-from april_lang.chunk import Program
-from april_lang.compiler import compile_program
 from april_lang.errors import (
     EXIT_COMPILE,
     EXIT_OK,
@@ -32,6 +29,12 @@ from april_lang.vm import InternalError, Machine
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
 if TYPE_CHECKING:
     from typing import Any, TextIO
+
+    from april_lang.checker import Checker
+    from april_lang.chunk import Program
+
+# The front end (parser, checker, compiler) is imported by the functions that use it: a run of a
+# cached program (program_cache.py) needs none of it.
 
 
 @record
@@ -68,12 +71,17 @@ def compile_source(
     natives: dict[str, NativeModule] | None = None,
     includes: list[str] | None = None,
     warnings: list[Diagnostic] | None = None,
+    loader: ModuleLoader | None = None,
 ) -> Program:
     """The program and every user module it imports, compiled into one Program: each module
     is read, checked and compiled once, its body set to run before its importers' bodies.
-    The checker's warnings are appended to ``warnings`` (when given), errors or not."""
+    The checker's warnings are appended to ``warnings`` (when given), errors or not. ``loader``
+    (default: the program's, module_loader) finds the modules, and keeps what it found."""
+    from april_lang.checker import Checker
+    from april_lang.compiler import compile_program
+
     tree = parse(source, filename)
-    checker = Checker(natives, module_loader(filename, includes))
+    checker = Checker(natives, loader or module_loader(filename, includes))
     try:
         info = checker.check_module(tree)
     finally:
@@ -91,6 +99,8 @@ def check_source(
 ) -> None:
     """`april check`: a program (and the modules it imports), a definition module (Name.def), or an
     implementation module (against its definition). Warnings as for compile_source."""
+    from april_lang.checker import Checker
+
     checker = Checker(natives, module_loader(filename, includes))
     try:
         check_with(checker, source, filename)
@@ -124,7 +134,7 @@ class Output:
     def __init__(self, stream: TextIO):
         self.stream = stream
         self.parts: list[str] = []
-        self.lock = threading.Lock()
+        self.lock = _thread.allocate_lock()  # threading.Lock (threading's import: 3 ms of a start)
         self.broken = False
 
     def write(self, text: str) -> None:
@@ -275,6 +285,7 @@ class ReplSession:
         options: RunOptions | None = None,
         natives: dict[str, NativeModule] | None = None,
     ):
+        from april_lang.checker import Checker
         from april_lang.compiler import Compiler
 
         self.out = Output(out)

@@ -30,21 +30,25 @@ class ModuleLoader:
     def __init__(self, folders: list[str]):
         self.folders = folders
         self.read_files: dict[str, SourceFile] = {}  # every file read, by path
+        # every search made and what it found: ("def", name, "", path) or ("mod", name, definition,
+        # path); with read_files, what a compile depended on (the program cache compares them)
+        self.lookups: list[tuple[str, str, str, str | None]] = []
 
     def find_definition(self, name: str) -> str | None:
-        for folder in self.folders:
-            path = os.path.join(folder, f"{name}.def")
-            if os.path.isfile(path):
-                return tidy(path)
-        return None
+        found = first_file([os.path.join(folder, f"{name}.def") for folder in self.folders])
+        self.lookups.append(("def", name, "", found))
+        return found
 
     def find_implementation(self, name: str, definition: str) -> str | None:
-        for folder in dict.fromkeys([os.path.dirname(definition) or ".", *self.folders]):
-            for suffix in IMPLEMENTATION_SUFFIXES:
-                path = os.path.join(folder, f"{name}{suffix}")
-                if os.path.isfile(path):
-                    return tidy(path)
-        return None
+        folders = dict.fromkeys([os.path.dirname(definition) or ".", *self.folders])
+        paths = [
+            os.path.join(folder, f"{name}{suffix}")
+            for folder in folders
+            for suffix in IMPLEMENTATION_SUFFIXES
+        ]
+        found = first_file(paths)
+        self.lookups.append(("mod", name, definition, found))
+        return found
 
     def read(self, path: str) -> SourceFile | str:
         """The file, or the reason it cannot be read."""
@@ -57,6 +61,13 @@ class ModuleLoader:
             return f"cannot read {path}: {e}"
         self.read_files[path] = SourceFile(path, text)
         return self.read_files[path]
+
+
+def first_file(paths: list[str]) -> str | None:
+    for path in paths:
+        if os.path.isfile(path):
+            return tidy(path)
+    return None
 
 
 def tidy(path: str) -> str:

@@ -27,23 +27,22 @@ control.py. This file loads the translations and runs them.
 
 from __future__ import annotations
 
+import _thread
 import os
 import sys
-import threading
-from collections.abc import Callable
-from types import FrameType, TracebackType
 
-from april_lang.ast import Pos
 from april_lang.chunk import Program
 from april_lang.errors import EXIT_RUNTIME, AprilRuntimeError, CallSite, Halt
+from april_lang.position import Pos
 from april_lang.record import record
 from april_lang.stdlib.native import NativeContext
 from april_lang.vm import support
 from april_lang.vm.support import VMFault, deep_copy
-from april_lang.vm.translator import Translator
 
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
 if TYPE_CHECKING:
+    from collections.abc import Callable
+    from types import CodeType, FrameType, TracebackType
     from typing import Any
 
 MAX_DEPTH = 10000  # APRIL calls deeper than this end in a runtime error
@@ -109,18 +108,26 @@ class LoadedCode:
 
 _loaded: dict[str, LoadedCode] = {}
 
+if TYPE_CHECKING:
+    Part = tuple[str, CodeType, LoadedCode]  # (host file name, compiled part, what errors need of it)
+
 
 class Machine:
-    """A loaded program: its translated procedures, its globals and its native context."""
+    """A loaded program: its translated procedures, its globals and its native context.
 
-    def __init__(self, prog: Program, ctx: NativeContext):
+    ``compiled`` (code index -> parts) gives translations made before, by another process (the
+    program cache, april_lang/program_cache.py): those codes are not translated again."""
+
+    def __init__(self, prog: Program, ctx: NativeContext, compiled: dict[int, list[Part]] | None = None):
         self.prog = prog
         self.ctx = ctx
         self.globals: list[Any] = []
         self.namespace: dict[str, Any] = dict(HELPERS)
         self.namespace.update(K=prog.constants, ctx=ctx, GLOBALS=self.globals)
         self.sources: dict[int, str] = {}
-        self.body_private = body_private_globals(prog)
+        self.parts: dict[int, list[Part]] = {}  # what each code became, for the program cache
+        self.compiled = compiled or {}
+        self.body_private = body_private_globals(prog) if 0 not in self.compiled else frozenset()
         # --max-instructions: the instructions left to run (charged by generated code)
         self.max_instructions: int | None = getattr(ctx.options, "max_instructions", None)
         if self.max_instructions is not None:
@@ -139,7 +146,7 @@ class Machine:
             self.globals.extend([None] * (prog.nglobals - first))
             self.init_globals(first)
         for i in range(len(prog.codes)):
-            if i not in self.sources:
+            if i not in self.parts:
                 self.load(i)
 
     def init_globals(self, first: int = 0) -> None:
@@ -153,18 +160,32 @@ class Machine:
                 self.globals[slot] = v
 
     def load(self, index: int) -> None:
+        parts = self.compiled.get(index)
+        if parts is None:
+            parts = self.translate(index)
+        self.parts[index] = parts
+        for part, host_code, info in parts:
+            _loaded[part] = info
+            exec(host_code, self.namespace)
+
+    def translate(self, index: int) -> list[Part]:
+        """Code ``index`` as compiled host code: a part per function of its translation (each part is
+        compiled on its own, so that the host compiler's memory stays bounded)."""
+        from april_lang.vm.translator import Translator
+
         code = self.prog.codes[index]
         filename = f"<april {self.prog.filename}:{code.name}#{index}:{id(self)}>"
         private = self.body_private if index == 0 else frozenset()
         tr = Translator(self.prog, index, filename, private, self.max_instructions is not None)
         self.sources[index] = tr.translate()
+        parts = []
         for k, (source, positions) in enumerate(tr.parts):
-            # each part is compiled on its own, so that the host compiler's memory stays bounded
             part = filename if k == 0 else f"{filename[:-1]}/{k}>"
-            _loaded[part] = LoadedCode(
+            info = LoadedCode(
                 code.name, positions, code.file, self.prog.source_of(code), code.is_body and index > 0, k > 0
             )
-            exec(compile(source, part, "exec"), self.namespace)
+            parts.append((part, compile(source, part, "exec"), info))
+        return parts
 
     def entry(self) -> Callable[[], None]:
         return self.namespace["P0"]
@@ -260,6 +281,7 @@ def run_guarded(
     Runs in a thread with a large stack, so that the host's C stack holds MAX_DEPTH APRIL frames."""
     result: list[Any] = [None]
     error: list[BaseException | None] = [None]
+    ended = [False]
 
     def target() -> None:
         old = sys.getrecursionlimit()
@@ -279,30 +301,34 @@ def run_guarded(
             error[0] = classify(e, body_name)
         finally:
             sys.setrecursionlimit(old)
-            done.set()
+            ended[0] = True
+            done.release()
 
-    done = threading.Event()
-    old_size = threading.stack_size()
+    # The thread is _thread's (what threading.Thread wraps: threading's import, with functools and
+    # collections, costs a start about 3 ms); ``ended`` is set before ``done`` is released.
+    done = _thread.allocate_lock()
+    done.acquire()
+    old_size = _thread.stack_size()
     try:
-        threading.stack_size(512 * 1024 * 1024)
+        _thread.stack_size(512 * 1024 * 1024)
     except (ValueError, RuntimeError):
         pass
-    th = threading.Thread(target=target, name="april-vm", daemon=True)
     try:
-        th.start()
+        ident = _thread.start_new_thread(target, ())
     finally:
-        threading.stack_size(old_size)
-    # Wait on an Event, not on join(): a join interrupted by Ctrl-C can report a running thread
-    # as finished (CPython 3.11).
-    while not done.is_set():
+        _thread.stack_size(old_size)
+    # Wait on a lock, not on a join: a join interrupted by Ctrl-C can report a running thread as
+    # finished (CPython 3.11); and on the flag, which a Ctrl-C between a lock's acquire and its
+    # result cannot lose.
+    while not ended[0]:
         try:
-            if not done.wait(0.1) and tick is not None:
+            if not done.acquire(timeout=0.1) and tick is not None:
                 tick()  # e.g. show the program's output while it runs on
         except KeyboardInterrupt as e:
             # Ctrl-C reaches the main thread: raise it inside the program's thread, where it
             # unwinds the APRIL calls (and any motion) and becomes an "interrupted" runtime error.
             # (SIGTERM and SIGHUP arrive the same way, as a Terminated: cli.py.)
-            interrupt(th, type(e))
+            interrupt(ident, type(e))
     if error[0] is not None:
         raise error[0]
     return result[0]
@@ -319,11 +345,11 @@ def terminated_by(signal_name: str) -> type[Terminated]:
     return type("Terminated", (Terminated,), {"message": f"terminated by {signal_name}"})
 
 
-def interrupt(th: threading.Thread, kind: type[BaseException] = KeyboardInterrupt) -> None:
+def interrupt(ident: int, kind: type[BaseException] = KeyboardInterrupt) -> None:
+    """Raise ``kind`` in the thread ``ident`` (at its next instruction)."""
     import ctypes
 
-    if th.ident is not None:
-        ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(th.ident), ctypes.py_object(kind))
+    ctypes.pythonapi.PyThreadState_SetAsyncExc(ctypes.c_ulong(ident), ctypes.py_object(kind))
 
 
 class InternalError(Exception):

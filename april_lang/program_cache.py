@@ -1,0 +1,232 @@
+"""The compiled-program cache of `april run` (docs/cli.md, "The program cache").
+
+A run that compiles a program (parse, check, compile, translate into host code) stores what the VM
+needs of the result, and a later run of the same program takes it from there without importing the
+front end or the translator, as CPython's __pycache__ spares it compiling a module again.
+
+An entry is one file, marshal's format, holding
+
+  - what it was made from, compared in full before the entry is used: the format, the interpreter's
+    version, a fingerprint of april_lang's own files (each one's path, size and modification time:
+    a change to the language or its library's interfaces), the program's file name as given, the
+    folders searched for user modules, whether --max-instructions was given (the translation differs),
+    the program's text, every search the checker made for a module's files and what it found (a
+    file put where an earlier folder would find it changes a search), and the text of every module
+    file it read;
+  - what it made: the warnings as printed, the program's constants, natives (by module and name),
+    globals and code names, and each code's host code objects with the source position of each line.
+
+Only programs that compile are stored; a compile error is found again at every run. A folder that
+cannot be made or written is skipped without a word, as is an entry that cannot be read, and
+APRIL_NO_CACHE=1 turns the cache off. The folder is $APRIL_CACHE_DIR, else $XDG_CACHE_HOME/april,
+else ~/.cache/april; an entry per program file (and per use of --max-instructions), replaced when
+the program changes.
+"""
+
+from __future__ import annotations
+
+import marshal
+import os
+import sys
+
+from april_lang.chunk import Code, NativeProc, Program
+from april_lang.position import Pos
+
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
+if TYPE_CHECKING:
+    from typing import Any
+
+    from april_lang.loader import ModuleLoader
+    from april_lang.vm import Machine, Part
+
+FORMAT = 1  # raised when what an entry holds changes
+PACKAGE = os.path.dirname(os.path.abspath(__file__))
+
+
+def folder() -> str | None:
+    """Where entries live, or None when the cache is off."""
+    if os.environ.get("APRIL_NO_CACHE", "") not in ("", "0"):
+        return None
+    explicit = os.environ.get("APRIL_CACHE_DIR")
+    if explicit:
+        return explicit
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return os.path.join(base, "april")
+
+
+def entry_path(where: str, filename: str, budget: bool) -> str:
+    """The entry of a program file: named by a hash of its absolute path (a clash of two names
+    costs a compile, never a wrong program: the entry says what it was made from)."""
+    key = f"{os.path.abspath(filename)}\0{filename}\0{budget}"
+    return os.path.join(where, f"{fnv1a(key.encode('utf-8', 'surrogateescape')):016x}.run")
+
+
+def fnv1a(data: bytes) -> int:
+    """A 64-bit FNV-1a hash (hashlib's import costs a start about 10 ms)."""
+    h = 0xCBF29CE484222325
+    for byte in data:
+        h = ((h ^ byte) * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
+    return h
+
+
+def package_fingerprint() -> list[tuple[str, int, int]]:
+    """(path, size, modification time) of april_lang's files: the language as installed."""
+    found = []
+    todo = [PACKAGE]
+    while todo:
+        with os.scandir(todo.pop()) as entries:
+            for entry in entries:
+                if entry.is_dir():
+                    if entry.name != "__pycache__":
+                        todo.append(entry.path)
+                    continue
+                info = entry.stat()
+                found.append((entry.path, info.st_size, info.st_mtime_ns))
+    found.sort()
+    return found
+
+
+def made_from(filename: str, folders: list[str], budget: bool, source: str) -> tuple[Any, ...]:
+    return (FORMAT, sys.version, filename, folders, budget, source)
+
+
+# ---------------------------------------------------------------- storing
+
+
+def store(
+    filename: str, source: str, loader: ModuleLoader, budget: bool, warnings: str, machine: Machine
+) -> None:
+    """Write the entry of a program just compiled and loaded by ``machine`` (quietly nothing when the
+    cache is off, its folder cannot be written, or the program holds a value marshal cannot write)."""
+    where = folder()
+    if where is None:
+        return
+    prog = machine.prog
+    entry = (
+        made_from(filename, loader.folders, budget, source),
+        package_fingerprint(),
+        loader.lookups,
+        [(path, f.text) for path, f in loader.read_files.items()],
+        warnings,
+        program_data(prog),
+        [parts_data(machine.parts[i]) for i in range(len(prog.codes))],
+    )
+    try:
+        data = marshal.dumps(entry)
+    except ValueError:  # a constant marshal cannot write (none of APRIL's values so far)
+        return
+    path = entry_path(where, filename, budget)
+    partial = f"{path}.{os.getpid()}"
+    try:
+        os.makedirs(where, exist_ok=True)
+        with open(partial, "wb") as f:
+            f.write(data)
+        os.replace(partial, path)  # whole or not at all, for a run reading it at the same time
+    except OSError:
+        try:
+            os.remove(partial)
+        except OSError:
+            pass
+
+
+def program_data(prog: Program) -> tuple[Any, ...]:
+    return (
+        prog.name,
+        prog.constants,
+        [(n.module, n.name, n.has_result) for n in prog.natives],
+        [(module, name) for module, name, _ in prog.native_vars],
+        prog.nglobals,
+        prog.global_inits,
+        [(c.name, c.level, c.file, c.is_body) for c in prog.codes],
+    )
+
+
+def parts_data(parts: list[Part]) -> list[tuple[Any, ...]]:
+    return [
+        (
+            name,
+            host_code,
+            [(p.line, p.col) if p is not None else None for p in info.positions],
+            info.is_body,
+            info.continues,
+        )
+        for name, host_code, info in parts
+    ]
+
+
+# ---------------------------------------------------------------- loading
+
+
+class Cached:
+    """A program taken from the cache: what Machine(program, ctx, compiled) needs, and the warnings
+    its compile printed."""
+
+    def __init__(self, program: Program, compiled: dict[int, list[Part]], warnings: str):
+        self.program = program
+        self.compiled = compiled
+        self.warnings = warnings
+
+
+def load(filename: str, source: str, loader: ModuleLoader, budget: bool) -> Cached | None:
+    """The cached compile of the program, if there is one made from what it would be made from now."""
+    where = folder()
+    if where is None:
+        return None
+    try:
+        with open(entry_path(where, filename, budget), "rb") as f:
+            entry = marshal.loads(f.read())
+        origin, fingerprint, lookups, files, warnings, program, codes = entry
+    except (OSError, ValueError, EOFError, TypeError):
+        return None
+    if origin != made_from(filename, loader.folders, budget, source):
+        return None
+    if fingerprint != package_fingerprint() or not same_files(loader, lookups, files):
+        return None
+    sources = dict(files)
+    prog = make_program(filename, source, sources, program)
+    compiled = {i: make_parts(prog, i, parts) for i, parts in enumerate(codes)}
+    return Cached(prog, compiled, warnings)
+
+
+def same_files(loader: ModuleLoader, lookups: list[tuple[str, str, str, str | None]], files: Any) -> bool:
+    """Would the checker find and read the same module files now?"""
+    for kind, name, definition, found in lookups:
+        now = loader.find_definition(name) if kind == "def" else loader.find_implementation(name, definition)
+        if now != found:
+            return False
+    for path, text in files:
+        try:
+            with open(path, encoding="utf-8") as f:
+                if f.read() != text:
+                    return False
+        except (OSError, UnicodeDecodeError):
+            return False
+    return True
+
+
+def make_program(filename: str, source: str, sources: dict[str, str], data: tuple[Any, ...]) -> Program:
+    from april_lang.stdlib import registry
+
+    name, constants, natives, native_vars, nglobals, global_inits, codes = data
+    prog = Program(name, filename, source, constants=constants, nglobals=nglobals, global_inits=global_inits)
+    prog.sources = sources
+    library = registry()
+    for module, proc, has_result in natives:
+        prog.natives.append(NativeProc(module, proc, library[module].procs[proc], has_result))
+    for module, var in native_vars:
+        prog.native_vars.append((module, var, library[module].variables.get(var)))
+    for code_name, level, file, is_body in codes:
+        prog.codes.append(Code(code_name, level, file=file, is_body=is_body))
+    return prog
+
+
+def make_parts(prog: Program, index: int, parts: list[tuple[Any, ...]]) -> list[Part]:
+    from april_lang.vm import LoadedCode
+
+    code = prog.codes[index]
+    source = prog.source_of(code)
+    made = []
+    for name, host_code, positions, is_body, continues in parts:
+        lines = [Pos(*p) if p is not None else None for p in positions]
+        made.append((name, host_code, LoadedCode(code.name, lines, code.file, source, is_body, continues)))
+    return made
