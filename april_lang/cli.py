@@ -57,11 +57,19 @@ class HelpRequested(Exception):
 
 
 def plain_run(argv: list[str]) -> argparse.Namespace | None:
-    """`april run FILE` and nothing more: the namespace argparse would make (its defaults, which
-    tests/test_cli.py holds to cli_options.add_run_options), without importing and building it."""
+    """`april run FILE`, `april repl` or `april` and nothing more: the namespace argparse would make
+    (its defaults, which tests/test_cli.py holds to cli_options), without importing and building it."""
+    if argv == []:
+        return PlainArgs({"command": None})  # type: ignore[return-value]
+    if argv == ["repl"]:
+        defaults: dict[str, object] = {
+            "command": "repl", "gui": False, "period": 28, "seed": 0, "max_steps": None, "cell": None,
+            "includes": [],
+        }  # fmt: skip
+        return PlainArgs(defaults)  # type: ignore[return-value]
     if len(argv) != 2 or argv[0] != "run" or argv[1].startswith("-"):
         return None
-    defaults: dict[str, object] = {
+    defaults = {
         "command": "run", "file": argv[1], "trace": None, "plot": None, "snapshot": None, "params": [],
         "replay": None, "max_instructions": None, "gui": False, "period": 28, "seed": 0,
         "max_steps": None, "cell": None, "includes": [],
@@ -69,17 +77,17 @@ def plain_run(argv: list[str]) -> argparse.Namespace | None:
     return PlainArgs(defaults)  # type: ignore[return-value]
 
 
-def module_installed(name: str) -> bool:
-    import importlib.util  # (3 ms of imports a plain run need not pay)
-
-    return importlib.util.find_spec(name) is not None
-
-
 class PlainArgs:
     """The namespace of plain_run (types.SimpleNamespace's import: 0.3 ms)."""
 
     def __init__(self, values: dict[str, object]):
         self.__dict__.update(values)
+
+
+def module_installed(name: str) -> bool:
+    import importlib.util  # (3 ms of imports a plain run need not pay)
+
+    return importlib.util.find_spec(name) is not None
 
 
 def version() -> str:

@@ -285,23 +285,38 @@ class ReplSession:
         options: RunOptions | None = None,
         natives: dict[str, NativeModule] | None = None,
     ):
-        from april_lang.checker import Checker
-        from april_lang.compiler import Compiler
-
         self.out = Output(out)
         self.err = err
-        # IMPORT finds user modules in the current folder, then along -I and APRIL_PATH.
-        self.checker = Checker(natives, module_loader("", options.includes if options else None))
-        self.info = self.checker.begin_session("REPL")
-        self.compiler = Compiler(self.info, "<repl>", "")
-        self.prog = self.compiler.prog
-        self.prog.codes.append(empty_body())
+        self.natives = natives
+        self.includes = options.includes if options else None
+        self.front: SessionFrontEnd | None = None  # made by the first input that needs it
         self.ctx = make_context(self.out, stdin or io.StringIO(""), options, err, "<repl>")
         self.machine: Machine | None = None
         self.nprocs = 0
         self.nunits = 0  # imported user modules compiled (and their bodies run) so far
         self.count = 0
         self.proc_sources: dict[str, str] = {}  # procedure qualname -> the input that declared it
+
+    def front_end(self) -> SessionFrontEnd:
+        if self.front is None:
+            self.front = SessionFrontEnd(self.natives, self.includes)
+        return self.front
+
+    @property
+    def checker(self) -> Checker:
+        return self.front_end().checker
+
+    @property
+    def info(self) -> Any:
+        return self.front_end().info
+
+    @property
+    def compiler(self) -> Any:
+        return self.front_end().compiler
+
+    @property
+    def prog(self) -> Program:
+        return self.front_end().prog
 
     def feed(self, text: str, filename: str = "<repl>") -> int:
         """Check, compile and run one input; returns the exit status it would have as a program."""
@@ -375,6 +390,22 @@ class ReplSession:
             e.chain = [site for site in e.chain if not site.proc.startswith("<input ")]
         self.err.write(format_runtime_error(filename, text, e))
         return e.exit_status
+
+
+class SessionFrontEnd:
+    """A session's checker, its module and its compiler: made by its first input, so that the
+    session is ready (the prompt shown) before the front end is imported."""
+
+    def __init__(self, natives: dict[str, NativeModule] | None, includes: list[str] | None):
+        from april_lang.checker import Checker
+        from april_lang.compiler import Compiler
+
+        # IMPORT finds user modules in the current folder, then along -I and APRIL_PATH.
+        self.checker = Checker(natives, module_loader("", includes))
+        self.info = self.checker.begin_session("REPL")
+        self.compiler = Compiler(self.info, "<repl>", "")
+        self.prog = self.compiler.prog
+        self.prog.codes.append(empty_body())
 
 
 def empty_body() -> Any:

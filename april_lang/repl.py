@@ -22,12 +22,10 @@ errors on stderr).
 
 from __future__ import annotations
 
+import _signal  # (the signal module is this and enums: enum's import costs a start 1 ms)
 import io
 import os
-import re
-import signal
 import sys
-from collections.abc import Callable
 
 from april_lang.driver import ReplSession, RunOptions
 from april_lang.errors import (
@@ -40,6 +38,7 @@ from april_lang.record import replace
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
 if TYPE_CHECKING:
     import tempfile
+    from collections.abc import Callable
     from typing import Any, TextIO
 
 PROMPT, MORE = "april> ", "  ...> "
@@ -142,7 +141,7 @@ class PendingInput:
 
     # a PROCEDURE opens a construct only when a name follows it (a procedure type has no END)
     OPENING = frozenset(("IF", "WHILE", "FOR", "LOOP", "CASE", "WITH", "RECORD", "MODULE"))
-    TOKENS = re.compile(r"""\(\*|\*\)|'[^'\n]*'|"[^"\n]*"|[A-Za-z_][A-Za-z0-9_]*|[^\sA-Za-z_]""")
+    TOKENS = r"""\(\*|\*\)|'[^'\n]*'|"[^"\n]*"|[A-Za-z_][A-Za-z0-9_]*|[^\sA-Za-z_]"""
 
     def __init__(self) -> None:
         self.lines: list[str] = []
@@ -160,8 +159,10 @@ class PendingInput:
     def add(self, line: str) -> None:
         """A line (or, from the line editor, the text typed since the last look; a token never
         spans a line break, and a comment that does is counted by its depth)."""
+        import re  # (by the first input: a session is ready before re's import)
+
         self.lines.append(line)
-        tokens = self.TOKENS.findall(line)
+        tokens = re.findall(self.TOKENS, line)
         self.scanned += len(tokens)
         for token in tokens:
             self.count(token)
@@ -260,8 +261,11 @@ class Repl:
     # ------------------------------------------------------------ the loop
 
     def run(self) -> int:
-        handling = _main_thread()  # only the main thread may set a signal handler
-        previous = signal.signal(signal.SIGINT, self.on_sigint) if handling else None
+        try:
+            previous = _signal.signal(_signal.SIGINT, self.on_sigint)
+            handling = True
+        except ValueError:  # only the main thread may set a signal handler
+            previous, handling = None, False
         try:
             if self.interactive:
                 self.start_line_editor()
@@ -269,13 +273,13 @@ class Repl:
             self.loop()
         finally:
             if handling:  # a Ctrl-C while the session shuts down would end the process (exit 130)
-                signal.signal(signal.SIGINT, signal.SIG_IGN)
+                _signal.signal(_signal.SIGINT, _signal.SIG_IGN)
             self.session.close()
             self.save_history()
             if self.trace_dir is not None:
                 self.trace_dir.cleanup()
             if handling:
-                signal.signal(signal.SIGINT, previous)
+                _signal.signal(_signal.SIGINT, previous)
         return EXIT_OK
 
     def loop(self) -> None:
@@ -465,12 +469,6 @@ def _isatty(stream: Any) -> bool:
         return bool(stream.isatty())
     except (AttributeError, ValueError, io.UnsupportedOperation):
         return False
-
-
-def _main_thread() -> bool:
-    import threading
-
-    return threading.current_thread() is threading.main_thread()
 
 
 def run_repl(stdin: TextIO, out: TextIO, err: TextIO, options: RunOptions | None = None) -> int:

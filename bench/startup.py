@@ -2,25 +2,31 @@
 
     .venv/bin/python bench/startup.py [--repeat 20] [--profile]
 
-  hello   april run programs/hello.april      (parse, check, compile and run a plain program)
-  check   april check programs/table1a.april  (the front end on a robot program; nothing runs)
-  repl    april repl, fed ':quit'              (the session ready for its first input, then gone)
-  pass    python -c pass                       (the same interpreter: the floor)
+  pass        python -c pass                      (the same interpreter: the floor)
+  hello-cold  april run programs/hello.april      (no cached compile: parse, check, compile, translate,
+                                                   store the program cache's entry, run)
+  hello-warm  april run programs/hello.april      (the compile taken from the program cache, run)
+  check       april check programs/table1a.april  (the front end on a robot program; nothing runs)
+  repl        april repl, fed ':quit'              (the session ready for its first input, then gone)
 
-Each command is run once to warm the bytecode caches (PYTHONDONTWRITEBYTECODE is dropped for these
-processes), then `--repeat` times, the commands interleaved so that a change in the machine's load
-falls on all of them; the median wall time of each is printed with its ratio to `pass` (the bar:
-hello and repl at most 2x). --profile adds the modules whose import costs the most in one `hello`
-(python -X importtime).
+The program cache (april_lang/program_cache.py) is a folder of this benchmark's own: emptied before
+each hello-cold, filled for hello-warm. Each command is run once to warm Python's bytecode caches
+(PYTHONDONTWRITEBYTECODE is dropped for these processes), then `--repeat` times, the commands
+interleaved so that a change in the machine's load falls on all of them; the median wall time of
+each is printed with its ratio to `pass` (the bar of issue 17: hello and repl at most 2x).
+--profile adds the modules whose import costs the most in one hello of each kind (python -X
+importtime). Measure in a regular install (pip install .): an editable one flatters the ratios.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import shutil
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -34,7 +40,8 @@ def commands() -> dict[str, tuple[list[str], str]]:
     april = [str(script)] if script.exists() else [sys.executable, "-m", "april_lang"]
     return {
         "pass": ([sys.executable, "-c", "pass"], ""),
-        "hello": ([*april, "run", "programs/hello.april"], ""),
+        "hello-cold": ([*april, "run", "programs/hello.april"], ""),
+        "hello-warm": ([*april, "run", "programs/hello.april"], ""),
         "check": ([*april, "check", "programs/table1a.april"], ""),
         "repl": ([*april, "repl"], ":quit\n"),
     }
@@ -50,13 +57,19 @@ def editable_install() -> bool:
     return any(site.glob("__editable__*april_lang*")) or any(site.glob("__editable__*april-lang*"))
 
 
-def environment() -> dict[str, str]:
+def environment(cache: str) -> dict[str, str]:
     env = dict(os.environ)
     env.pop("PYTHONDONTWRITEBYTECODE", None)  # a user's machine caches bytecode
+    env.pop("APRIL_NO_CACHE", None)
+    env["APRIL_CACHE_DIR"] = cache
     return env
 
 
-def run_once(argv: list[str], stdin: str, env: dict[str, str]) -> float:
+def run_once(name: str, argv: list[str], stdin: str, env: dict[str, str]) -> float:
+    if name.endswith("-cold"):
+        shutil.rmtree(env["APRIL_CACHE_DIR"], ignore_errors=True)  # (before the clock starts)
+    elif name.endswith("-warm") and not os.path.isdir(env["APRIL_CACHE_DIR"]):
+        raise SystemExit(f"{name}: no program cache to take the compile from")
     start = time.perf_counter()
     done = subprocess.run(argv, input=stdin, capture_output=True, text=True, cwd=ROOT, env=env)
     elapsed = time.perf_counter() - start
@@ -65,24 +78,29 @@ def run_once(argv: list[str], stdin: str, env: dict[str, str]) -> float:
     return elapsed
 
 
-def measure(repeat: int) -> dict[str, float]:
-    env = environment()
+def measure(repeat: int, cache: str) -> dict[str, float]:
+    env = environment(cache)
     todo = commands()
-    for argv, stdin in todo.values():
-        run_once(argv, stdin, env)  # warm: bytecode written, files in the page cache
+    for name, (argv, stdin) in todo.items():
+        run_once(name, argv, stdin, env)  # warm: bytecode written, files in the page cache
     times: dict[str, list[float]] = {name: [] for name in todo}
     for _ in range(repeat):
         for name, (argv, stdin) in todo.items():
-            times[name].append(run_once(argv, stdin, env))
+            times[name].append(run_once(name, argv, stdin, env))
     return {name: statistics.median(ts) for name, ts in times.items()}
 
 
-def import_profile(count: int = 15) -> list[tuple[int, int, str]]:
-    """The modules of one `april run hello.april` whose imports cost most: (self us, cumulative us, name)."""
-    argv = [sys.executable, "-X", "importtime", "-c", "from april_lang.cli import entry; entry()"]
-    done = subprocess.run(
-        [*argv, "run", "programs/hello.april"], capture_output=True, text=True, cwd=ROOT, env=environment()
-    )
+def import_profile(cache: str, cold: bool, count: int = 12) -> list[tuple[int, int, str]]:
+    """The modules of one `april run hello.april` whose imports cost most: (self us, cumulative us, name).
+    -P: the installed april_lang, not the one of the folder the benchmark runs in."""
+    env = environment(cache)
+    argv = [sys.executable, "-P", "-X", "importtime", "-c", "from april_lang.cli import entry; entry()"]
+    argv += ["run", "programs/hello.april"]
+    if cold:
+        shutil.rmtree(cache, ignore_errors=True)
+    else:
+        subprocess.run(argv, capture_output=True, cwd=ROOT, env=env)  # the entry of this very command
+    done = subprocess.run(argv, capture_output=True, text=True, cwd=ROOT, env=env)
     rows = []
     for line in done.stderr.splitlines():
         if not line.startswith("import time:") or "self [us]" in line:
@@ -97,24 +115,35 @@ def main() -> int:
     parser.add_argument("--repeat", type=int, default=20)
     parser.add_argument("--profile", action="store_true", help="also the costliest imports of hello")
     args = parser.parse_args()
-    medians = measure(args.repeat)
+    cache = tempfile.mkdtemp(prefix="april-bench-cache-")
+    try:
+        report(args, cache)
+    finally:
+        shutil.rmtree(cache, ignore_errors=True)
+    return 0
+
+
+def report(args: argparse.Namespace, cache: str) -> None:
+    medians = measure(args.repeat, cache)
     floor = medians["pass"]
     print(f"median of {args.repeat} runs each, interleaved; python {sys.version.split()[0]}")
-    print(f"{'command':8} {'ms':>8} {'x pass':>8}")
+    print(f"{'command':11} {'ms':>8} {'x pass':>8}")
     for name, seconds in medians.items():
-        print(f"{name:8} {seconds * 1e3:8.1f} {seconds / floor:8.2f}")
-    worst = max(medians["hello"], medians["repl"]) / floor
-    verdict = "ok" if worst <= BAR else "over"
-    print(f"hello and repl at most {worst:.2f}x python -c pass (bar {BAR:.0f}x): {verdict}")
+        print(f"{name:11} {seconds * 1e3:8.1f} {seconds / floor:8.2f}")
+    for hello in ("hello-cold", "hello-warm"):
+        worst = max(medians[hello], medians["repl"]) / floor
+        verdict = "ok" if worst <= BAR else "over"
+        print(f"{hello} and repl at most {worst:.2f}x python -c pass (bar {BAR:.0f}x): {verdict}")
     if editable_install():
         print("note: an editable install (pip install -e): the floor pays its finder's imports, so these")
         print("ratios are lower than a regular install's (pip install .); measure in one of those")
     if args.profile:
-        print("\nimports of `april run hello.april` (python -X importtime), costliest first:")
-        print(f"{'cumulative ms':>14} {'self ms':>8}  module")
-        for own, total, name in import_profile():
-            print(f"{total / 1e3:14.1f} {own / 1e3:8.1f}  {name.strip()}")
-    return 0
+        for cold in (True, False):
+            kind = "cold (no cache entry)" if cold else "warm (from the cache)"
+            print(f"\nimports of `april run hello.april`, {kind} (python -X importtime), costliest first:")
+            print(f"{'cumulative ms':>14} {'self ms':>8}  module")
+            for own, total, name in import_profile(cache, cold):
+                print(f"{total / 1e3:14.1f} {own / 1e3:8.1f}  {name.strip()}")
 
 
 if __name__ == "__main__":

@@ -44,8 +44,16 @@ def test_a_plain_run_gets_the_namespace_argparse_makes(file):
     assert vars(cli.plain_run(["run", file])) == vars(make_parser("run").parse_args(["run", file]))
 
 
+@pytest.mark.parametrize("argv", [[], ["repl"]])
+def test_a_plain_repl_gets_the_namespace_argparse_makes(argv):
+    from april_lang.cli_options import make_parser
+
+    assert vars(cli.plain_run(argv)) == vars(make_parser(argv[0] if argv else None).parse_args(argv))
+
+
 @pytest.mark.parametrize(
-    "argv", [["run"], ["run", "-h"], ["run", "p.april", "--seed", "1"], ["check", "p.april"]]
+    "argv",
+    [["run"], ["run", "-h"], ["run", "p.april", "--seed", "1"], ["check", "p.april"], ["repl", "-I", "x"]],
 )
 def test_anything_more_than_a_plain_run_goes_through_argparse(argv):
     assert cli.plain_run(argv) is None

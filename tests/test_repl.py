@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import os
 import pty
+import re
 import select
 import signal
 import subprocess
@@ -68,7 +69,7 @@ def test_the_completeness_check_is_linear_in_the_input(lines: int) -> None:
         answers.append(pending.complete())
     text = "".join(typed)
     assert answers == [False] * (len(typed) - 1) + [True]
-    assert pending.scanned == len(PendingInput.TOKENS.findall(text))  # every token once
+    assert pending.scanned == len(re.findall(PendingInput.TOKENS, text))  # every token once
     assert pending.parses <= len(typed).bit_length() + 1
     assert pending.parsed <= 3 * len(text)
 
@@ -82,11 +83,13 @@ def test_the_line_editor_keeps_its_account_from_one_enter_to_the_next() -> None:
         buffer += line
         answers.append(edited.complete(buffer))
     assert answers == [False] * (len(typed) - 1) + [True]
-    assert edited.pending.scanned == len(PendingInput.TOKENS.findall(buffer))
+    assert edited.pending.scanned == len(re.findall(PendingInput.TOKENS, buffer))
     assert edited.pending.parsed <= 3 * len(buffer)
     # an edit above the end: the account is made again from the whole buffer, and is right
     changed = buffer.replace("PROCEDURE P;", "PROCEDURE Q;").replace("END P;", "END Q;")
-    assert edited.complete(changed) and edited.pending.scanned == len(PendingInput.TOKENS.findall(changed))
+    assert edited.complete(changed) and edited.pending.scanned == len(
+        re.findall(PendingInput.TOKENS, changed)
+    )
     assert not edited.complete("IF x > 1 THEN\n") and edited.complete("IF x > 1 THEN\ny := 1 END;\n")
 
 
