@@ -13,12 +13,13 @@ Per sphere, the depth is that into the union of the boxes (the deepest box), so 
 rolling over an edge between two boxes of the contour feels one surface, not two.
 Spheres add up: a peg in a hole touching two walls gets two forces.
 
-Three phases find the touches. Broad: every NEAR_REFRESH ticks, the boxes within the
-tool's reach (plus NEAR_MARGIN of travel). Mid: the sphere–box pairs of those boxes less
-than PAIR_MARGIN apart, made again once the tool has moved PAIR_MARGIN (a bound on how far
-any sphere has gone) or the near boxes changed. Narrow: every tick, those few pairs'
-depths in plain floats. Each phase only leaves out what provably cannot touch, so the
-touches are those of testing every sphere against every box.
+Three phases find the touches. Broad: the boxes within the tool's reach plus NEAR_MARGIN,
+made again once the tool link's origin has moved NEAR_MARGIN from where they were made.
+Mid: the sphere–box pairs of those boxes less than PAIR_MARGIN apart, made again once the
+tool has moved PAIR_MARGIN (a bound on how far any sphere has gone) or the near boxes
+changed. Narrow: every tick, those few pairs' depths in plain floats. Each phase only leaves
+out what provably cannot touch, so the touches are those of testing every sphere against
+every box.
 """
 
 from __future__ import annotations
@@ -36,8 +37,9 @@ CONTACT_DAMPING = 2.0  # N·s/m
 FRICTION_MU = 0.2
 FRICTION_SMOOTHING = 1e-3  # m/s: below this sliding speed friction fades in linearly
 APEX_RADIUS = 1e-4  # m: the sharp peg's point
-NEAR_REFRESH = 8  # ticks between broad-phase refreshes
-NEAR_MARGIN = 0.03  # m the tool may travel between refreshes (the PUMA's tool moves < 2 m/s)
+NEAR_MARGIN = 0.03  # m the tool link's origin may travel before the broad phase is made again
+_NEAR_TRAVEL_SQUARED = (0.999 * NEAR_MARGIN) ** 2  # a hair short of it: no rounding takes a travel past
+_NOWHERE = (math.inf, math.inf, math.inf)
 # m: the mid phase keeps the sphere–box pairs closer than this. Pressing on a surface up to
 # ~5 mm deep that is the end sphere and the box(es) under it (the next sphere is 10 mm back);
 # at 10 mm/s the pairs are made again every ~0.2 s.
@@ -237,7 +239,7 @@ class ContactElement:
         self.obstacles = obstacles
         self.series_compliance = float(series_compliance)
         self._near: Obstacles | None = None
-        self._countdown = 0
+        self._near_at: Sequence[float] = _NOWHERE  # the tool link's origin when _near was made
         self._normals: dict[int, list[float]] = {}  # of the spheres that touched last tick
         # the mid phase: per sphere near a box, (index, centre in the tool frame, radius, boxes
         # of _pairs_of), made with the tool frame at _pairs_at
@@ -251,19 +253,22 @@ class ContactElement:
         self._centers = spheres.centers.tolist()
         self.reach = float(np.max(np.linalg.norm(spheres.centers, axis=1) + spheres.radii))
         self._lever = float(np.max(np.linalg.norm(spheres.centers, axis=1)))
-        self._countdown = 0
+        self._near_at = _NOWHERE
         self._normals = {}
         self._pairs_of = None
 
-    def may_touch(self, position) -> bool:
+    def may_touch(self, position: Sequence[float]) -> bool:
         """Could the tool, its link frame at `position`, touch anything now? The broad
-        phase: every NEAR_REFRESH calls it picks the boxes within reach plus NEAR_MARGIN
-        of travel; in between it only counts."""
-        if self._countdown <= 0:
+        phase: the boxes within reach plus NEAR_MARGIN of where the tool link's origin was
+        when they were picked, picked again once it has moved farther than that (a box the
+        tool touches is within reach of the origin, so within reach plus the travel of where
+        they were picked). In between it costs a distance."""
+        (x, y, z), (x0, y0, z0) = position, self._near_at
+        dx, dy, dz = x - x0, y - y0, z - z0
+        if not dx * dx + dy * dy + dz * dz <= _NEAR_TRAVEL_SQUARED:  # (a NaN position too)
             which = self.obstacles.near(np.asarray(position), self.reach + NEAR_MARGIN)
             self._near = self.obstacles.subset(which) if len(which) else None
-            self._countdown = NEAR_REFRESH
-        self._countdown -= 1
+            self._near_at = tuple(position)
         return self._near is not None
 
     def wrench(
