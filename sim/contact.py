@@ -44,6 +44,7 @@ _NOWHERE = (math.inf, math.inf, math.inf)
 # ~5 mm deep that is the end sphere and the box(es) under it (the next sphere is 10 mm back);
 # at 10 mm/s the pairs are made again every ~0.2 s.
 PAIR_MARGIN = 0.002
+_SMOOTHING_SQUARED = FRICTION_SMOOTHING**2
 
 
 @dataclass(frozen=True)
@@ -237,7 +238,7 @@ class ContactElement:
 
     def __init__(self, obstacles: Obstacles, spheres: Spheres, series_compliance: float = 0.0) -> None:
         self.obstacles = obstacles
-        self.series_compliance = float(series_compliance)
+        self.series_compliance = series_compliance
         self._near: Obstacles | None = None
         self._near_at: Sequence[float] = _NOWHERE  # the tool link's origin when _near was made
         self._normals: dict[int, list[float]] = {}  # of the spheres that touched last tick
@@ -247,6 +248,29 @@ class ContactElement:
         self._pairs_of: Obstacles | None = None
         self._pairs_at: tuple[Sequence[float], Sequence[float]] = ((0.0, 0.0, 0.0), (0.0,) * 9)
         self.set_spheres(spheres)
+
+    @property
+    def series_compliance(self) -> float:
+        """m/N in series with every touch."""
+        return self._series
+
+    @series_compliance.setter
+    def series_compliance(self, value: float) -> None:
+        self._series = float(value)
+        # per Surface (by id: the obstacles hold them), its k_eff, c_eff and μ with this in series
+        self._springs: dict[int, tuple[float, float, float]] = {}
+
+    def _spring(self, surface: Surface) -> tuple[float, float, float]:
+        """k_eff, c_eff and μ of a Surface, through the series compliance (made once per Surface)."""
+        spring = self._springs.get(id(surface))
+        if spring is None:
+            k = surface.stiffness / (1.0 + surface.stiffness * self._series)
+            spring = self._springs[id(surface)] = (
+                k,
+                surface.damping * (k / surface.stiffness) ** 2,
+                surface.friction,
+            )
+        return spring
 
     def set_spheres(self, spheres: Spheres) -> None:
         self.spheres = spheres
@@ -297,10 +321,9 @@ class ContactElement:
             return None
         fx = fy = fz = tx = ty = tz = 0.0
         (ox, oy, oz), (cx, cy, cz), (vx0, vy0, vz0), (wx, wy, wz) = position, com, velocity, omega
-        series = self.series_compliance
+        springs, smoothing = self._springs, _SMOOTHING_SQUARED
         for _, depth, (nx, ny, nz), (px, py, pz), surface in touches:  # written out: plain floats
-            k = surface.stiffness / (1.0 + surface.stiffness * series)
-            c = surface.damping * (k / surface.stiffness) ** 2
+            k, c, mu = springs.get(id(surface)) or self._spring(surface)
             rx, ry, rz = px - cx, py - cy, pz - cz
             vx, vy, vz = (
                 vx0 + wy * rz - wz * ry,
@@ -308,10 +331,11 @@ class ContactElement:
                 vz0 + wx * ry - wy * rx,
             )  # v + ω × r
             vn = vx * nx + vy * ny + vz * nz
-            f_normal = max(k * depth - c * vn, 0.0)
+            f_normal = k * depth - c * vn
+            f_normal = 0.0 if 0.0 > f_normal else f_normal  # max(f_normal, 0.0), as the builtin decides it
             ux, uy, uz = vx - vn * nx, vy - vn * ny, vz - vn * nz  # the sliding velocity
-            speed = math.sqrt(ux * ux + uy * uy + uz * uz + FRICTION_SMOOTHING**2)
-            friction = surface.friction * f_normal / speed
+            speed = math.sqrt(ux * ux + uy * uy + uz * uz + smoothing)
+            friction = mu * f_normal / speed
             gx, gy, gz = (
                 f_normal * nx - friction * ux,
                 f_normal * ny - friction * uy,
