@@ -40,7 +40,7 @@ _LOWER, _UPPER = P.LOWER.tolist(), P.UPPER.tolist()
 def dls_matrix(j: np.ndarray, damping: float = DLS_DAMPING) -> np.ndarray:
     """J⁺ = Jᵀ·(J·Jᵀ + λ²·I)⁻¹ (6×6): q̇ = J⁺·twist, exact away from singularities, bounded near them."""
     a = j @ j.T
-    a.flat[::7] += damping * damping
+    a.ravel()[::7] += damping * damping  # the diagonal (a is C-ordered: ravel is a view, cheaper than .flat)
     return np.linalg.solve(a, j).T  # (A⁻¹·J)ᵀ = Jᵀ·A⁻¹, A being symmetric
 
 
@@ -133,7 +133,7 @@ class JointServo:
             self._approach_goal()
 
     def command_twist(self, twist: np.ndarray) -> None:
-        self.twist = np.asarray(twist, dtype=float).copy()
+        self.twist = np.array(twist, dtype=float)  # a copy
         self.moving, self.extrapolating = False, 0
         self._alter_velocity = None
 

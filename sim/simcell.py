@@ -171,24 +171,32 @@ class SimCell:
         return self._tick
 
     def step(self, dt: float) -> None:
-        for _ in range(max(int(round(dt / self._tick)), 0)):
+        ticks = 1 if dt == self._tick else max(int(round(dt / self._tick)), 0)  # (a period of a tick: once)
+        for _ in range(ticks):
             self._step_tick()
 
     def _step_tick(self) -> None:
         # pybullet's arguments by position here: its keyword parsing costs about a call's worth
         self.servo.tick_update()
-        contact = self._contact_wrench(self._state)
-        if contact is not None:
-            arm, link, client = self.arm, self.tool_link, self.client
-            pb.applyExternalForce(arm, link, contact.force_xyz, contact.origin_xyz, pb.WORLD_FRAME, client)
-            pb.applyExternalTorque(arm, link, contact.torque_xyz, pb.WORLD_FRAME, client)
+        state, contact_element = self._state, self._contact
+        if contact_element.may_touch(state[4]):  # the cheap test first: most ticks in free space end here
+            contact = contact_element.wrench(state[4], self._tick_rotation(), state[0], state[6], state[7])
+            if contact is not None:
+                arm, link, client = self.arm, self.tool_link, self.client
+                pb.applyExternalForce(
+                    arm, link, contact.force_xyz, contact.origin_xyz, pb.WORLD_FRAME, client
+                )
+                pb.applyExternalTorque(arm, link, contact.torque_xyz, pb.WORLD_FRAME, client)
+        else:
+            contact = None
         self._last_contact = contact
         pb.stepSimulation(self.client)
-        self._ticks += 1
-        self._state = self._tool_state()
-        slot = self._ticks % (ACCEL_WINDOW + 1)
-        self._velocities[slot], self._spins[slot] = self._state[6], self._state[7]
-        if self._gui and self._ticks % _GUI_REFRESH_TICKS == 0:
+        self._ticks = ticks = self._ticks + 1
+        # the tool link's state, its velocities and forward kinematics made anew (_tool_state)
+        self._state = state = pb.getLinkState(self.arm, self.tool_link, 1, 1, self.client)
+        slot = ticks % (ACCEL_WINDOW + 1)
+        self._velocities[slot], self._spins[slot] = state[6], state[7]
+        if self._gui and ticks % _GUI_REFRESH_TICKS == 0:
             self._place_tool_visual()
 
     def _tool_state(self) -> tuple:
@@ -196,11 +204,6 @@ class SimCell:
         position: bodyUniqueId, linkIndex, computeLinkVelocity, computeForwardKinematics,
         physicsClientId)."""
         return pb.getLinkState(self.arm, self.tool_link, 1, 1, self.client)
-
-    def _contact_wrench(self, state: tuple) -> ContactResult | None:
-        if not self._contact.may_touch(state[4]):  # the cheap test first: most ticks end here
-            return None
-        return self._contact.wrench(state[4], self._tick_rotation(), state[0], state[6], state[7])
 
     def _tick_rotation(self) -> tuple:
         """The tool link's rotation (9 floats, by rows) this tick, from the state fetched after
