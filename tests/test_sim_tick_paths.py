@@ -57,3 +57,21 @@ def test_the_set_point_reads_back_as_it_was_set(cell):
     assert np.array_equal(servo.target, q)
     assert isinstance(servo.target, np.ndarray) and servo.target is not servo.target
     cell.hold()
+
+
+def test_the_sensor_read_is_its_numpy_form_clipped_or_not():
+    """ForceTorqueSensor.read leaves out the final clip while no channel can take a component
+    past its rating: the same reading, bit for bit, as the signal chain written in full."""
+    from sim.sensors.force import ADC_MAX, ADC_MIN, RATED, ForceTorqueSensor
+
+    fast, plain = ForceTorqueSensor(np.random.default_rng(5)), ForceTorqueSensor(np.random.default_rng(5))
+    rng, clipped = np.random.default_rng(6), 0
+    for _ in range(3000):
+        wrench = RATED * rng.uniform(-1.0, 1.0, 6) * 10.0 ** rng.uniform(-3.0, 0.5)  # some beyond the ratings
+        counts = plain._gauge_noise() + plain._counts_per_newton @ wrench
+        counts = np.clip(np.rint(counts), ADC_MIN, ADC_MAX)
+        want = np.clip(plain._k_per_count @ counts, -RATED, RATED)
+        got = fast.read(wrench)
+        assert np.array_equal(got, want) and np.array_equal(fast.last_counts, counts)
+        clipped += bool(np.any(np.abs(plain._k_per_count @ counts) > RATED))
+    assert 100 < clipped < 2900  # both paths were taken

@@ -137,6 +137,10 @@ class ForceTorqueSensor:
         self.saturated = False  # was a channel's signal beyond an A/D rail in the last read?
         self._noise_block = np.zeros((NOISE_BLOCK, 6))  # the gauge noise of the reads to come ...
         self._next_noise = NOISE_BLOCK  # ... from this row on (none drawn yet)
+        # counts: while no channel reads more than this (either sign), no component of K·S can
+        # pass its rating (|K·c|ᵢ ≤ Σⱼ|Kᵢⱼ|·max|c|, a hair short for the sum's roundings), and
+        # the final clip is left out: it would return K·S as it is
+        self._unclipped = float((RATED / np.abs(self._k_per_count).sum(axis=1)).min()) * (1.0 - 1e-9)
 
     @property
     def last_counts(self) -> np.ndarray:
@@ -150,21 +154,30 @@ class ForceTorqueSensor:
     def _gauge_noise(self) -> np.ndarray:
         """This read's noise on the six channels, counts: normal(0, σ, 6), taken from a block
         drawn NOISE_BLOCK reads at a time (loc + scale·z, as one call per read would give)."""
-        if self._next_noise == NOISE_BLOCK:
-            self._noise_block = self._rng.normal(0.0, self._noise_counts, (NOISE_BLOCK, 6))
-            self._next_noise = 0
-        counts = self._noise_block[self._next_noise].copy()
+        counts = self._noise_row().copy()
         self._next_noise += 1
         return counts
 
+    def _noise_row(self) -> np.ndarray:
+        """The noise block's row of this read (a view; the caller moves _next_noise on)."""
+        if self._next_noise == NOISE_BLOCK:
+            self._noise_block = self._rng.normal(0.0, self._noise_counts, (NOISE_BLOCK, 6))
+            self._next_noise = 0
+        return self._noise_block[self._next_noise]
+
     def read(self, true_wrench: np.ndarray) -> np.ndarray:
         """One sample: the reading (6,) for the wrench acting now."""
-        counts = self._gauge_noise()
-        counts += self._counts_per_newton @ true_wrench
+        counts = self._counts_per_newton @ true_wrench
+        counts += self._noise_row()  # signal + noise: the same sum as noise + signal
+        self._next_noise += 1
         np.rint(counts, out=counts)
         channels = counts.tolist()  # (min and max of six plain floats: cheaper than numpy's)
-        self.saturated = max(channels) > ADC_MAX or min(channels) < ADC_MIN
+        most, least = max(channels), min(channels)
+        self.saturated = most > ADC_MAX or least < ADC_MIN
         if self.saturated:
             counts = np.clip(counts, ADC_MIN, ADC_MAX)
         self._counts = counts
-        return np.minimum(np.maximum(self._k_per_count @ counts, -RATED), RATED)  # np.clip, cheaper
+        reading = self._k_per_count @ counts
+        if most <= self._unclipped and least >= -self._unclipped:  # nearly always: nothing to clip
+            return reading
+        return np.minimum(np.maximum(reading, -RATED), RATED)  # np.clip, cheaper
