@@ -229,7 +229,7 @@ class CompMove:
                 if stalled is not None:
                     return robot.safety_stop(Status.Stalled, stalled)
             if self.force is not None:
-                feedforward = self.force.observe(fc, flange_m, nominal)
+                feedforward = self.force.observe(fc, flange_m, rows, nominal)
                 correction = self.force.correction(fc)
             else:
                 feedforward, correction = ZERO_TWIST, self.proximity_correction(ir)

@@ -69,11 +69,13 @@ def compliant_axes(matrix: np.ndarray, setpoint: np.ndarray) -> np.ndarray:
     return out
 
 
-def force_correction(gain: np.ndarray, setpoint: np.ndarray, measured) -> list[float]:
+def force_correction(gain: np.ndarray, setpoint: np.ndarray | list[float], measured) -> list[float]:
     """ΔẊc = K·(Fd − Fc), Und components of Fd left out (as `masked` leaves them: a zero
     column of K and a zero in Fd; an unmasked K and Fd work too). The error Fd − Fc in plain
-    floats (six subtractions: numpy's calls would cost more than they do), the product K·e in numpy."""
-    error = [0.0 if math.isnan(fd) else fd - fc for fd, fc in zip(setpoint.tolist(), measured, strict=True)]
+    floats (six subtractions: numpy's calls would cost more than they do), the product K·e in numpy;
+    Fd may come as its list."""
+    fd_list = setpoint.tolist() if isinstance(setpoint, np.ndarray) else setpoint
+    error = [0.0 if math.isnan(fd) else fd - fc for fd, fc in zip(fd_list, measured, strict=True)]
     return (gain @ np.array(error)).tolist()
 
 

@@ -74,9 +74,10 @@ class ForceLoop:
         # the contact axes: compliant, with a defined non-zero setpoint; the unit push among
         # the translational ones is where the contact normal is looked for first
         contact = [i for i in range(6) if defined[i] and pushing[i] != 0.0 and self.compliant[i]]
+        # (axis, |f| that makes the contact, |f| under which it is gone, |Fd|)
         self.contact_rows = [
-            (i, CONTACT_MADE * abs(pushing[i]), max(CONTACT_GONE * abs(pushing[i]), CONTACT_GONE_MIN))
-            for i in contact
+            (i, need, max(CONTACT_GONE * abs(pushing[i]), CONTACT_GONE_MIN), need / CONTACT_MADE)
+            for i, need in ((i, CONTACT_MADE * abs(pushing[i])) for i in contact)
         ]
         push = pushing[:3] * np.array(self.compliant[:3])
         norm = float(np.linalg.norm(push))
@@ -110,16 +111,14 @@ class ForceLoop:
     def set_matrix(self, matrix: np.ndarray) -> None:
         self.matrix = matrix
         self.law, self.setpoint0 = damping.masked(matrix, self.setpoint)
-        self.setpoint0_list = (
-            self.setpoint0.tolist()
-        )  # (floats: the guard's arithmetic on numpy scalars is slow)
+        self.setpoint0_list = self.setpoint0.tolist()  # floats for the law's error and the guard
 
     # ---------------------------------------------------------------- each period
 
     def correction(self, fc: list[float]) -> list[float]:
         """The paper's law, ΔẊc = K·(Fd − Fc), with the gain of now; its translational part no
         faster than approach_cap."""
-        dx = damping.force_correction(self.law, self.setpoint0, fc)
+        dx = damping.force_correction(self.law, self.setpoint0_list, fc)
         v = (dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2]) ** 0.5
         if v > self.approach_cap:
             s = self.approach_cap / v
@@ -131,9 +130,14 @@ class ForceLoop:
         forces: made at CONTACT_MADE of the setpoint, gone when every one is under
         CONTACT_GONE of it. A break counts as a bounce when the contact it ends pressed past
         BOUNCE_PEAK setpoints (an impact), not when the tool slid off a surface's edge."""
-        made = any(abs(fc[i]) >= need for i, need, _ in self.contact_rows)
-        gone = all(abs(fc[i]) < low for i, _, low in self.contact_rows)
-        peak = max((abs(fc[i]) / (need / CONTACT_MADE) for i, need, _ in self.contact_rows), default=0.0)
+        made, gone, peak = False, True, None
+        for i, need, low, size in self.contact_rows:  # any, all and max of the rows, in one pass
+            f = abs(fc[i])
+            made = made or f >= need
+            gone = gone and f < low
+            ratio = f / size
+            peak = ratio if peak is None or ratio > peak else peak  # as max() keeps its first largest
+        peak = 0.0 if peak is None else peak
         broke = self.touching and gone and self.episode_peak >= BOUNCE_PEAK
         if made and not self.contact_made and not self.warned:  # the first touch
             self.warned = True
@@ -147,13 +151,16 @@ class ForceLoop:
         self.episode_peak = max(self.episode_peak, peak) if self.touching else 0.0
         return self.touching, broke
 
-    def observe(self, fc: list[float], flange: np.ndarray, nominal: list[float]) -> list[float]:
-        """Learn from this period's wrench (compliance frame) and flange pose (4×4, m): the
-        normal, the stiffness, and with them the scheduled gain. The feed-forward velocity of
-        the default law (compliance frame, mm/s), zeros otherwise."""
-        rf = flange[:3]
-        rotation = rf[:, :3] @ self.ref_rotation  # the compliance frame in the world
-        position = (rf[:, :3] @ self.ref_position + rf[:, 3] / 1e-3).tolist()  # its origin, world, mm
+    def observe(
+        self, fc: list[float], flange: np.ndarray, rows: list[list[float]], nominal: list[float]
+    ) -> list[float]:
+        """Learn from this period's wrench (compliance frame) and flange pose (4×4, m; `rows`
+        its rows as lists): the normal, the stiffness, and with them the scheduled gain. The
+        feed-forward velocity of the default law (compliance frame, mm/s), zeros otherwise."""
+        rf = flange[:3, :3]
+        rotation = rf @ self.ref_rotation  # the compliance frame in the world
+        x, y, z = (rf @ self.ref_position).tolist()  # its origin, world, mm:
+        position = [x + rows[0][3] / 1e-3, y + rows[1][3] / 1e-3, z + rows[2][3] / 1e-3]
         f = fc[:3]
         normal = None
         pressing = self.axis is not None and f[0] * f[0] + f[1] * f[1] + f[2] * f[2] >= self.touch_force**2
@@ -215,7 +222,7 @@ class ForceLoop:
         estimated, else the stiffest the arm can meet), and what to use; "" when none is."""
         s = self.estimate.value
         limit = stability.critical_gain(self.loop, s)
-        for i, _, _ in self.contact_rows:
+        for i, _, _, _ in self.contact_rows:
             if i < 3 and i not in self.auto and self.matrix[i, i] > limit:
                 period = self.robot.period_s * 1000
                 return (
