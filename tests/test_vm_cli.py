@@ -42,7 +42,7 @@ def test_disasm_python_shows_the_translation_of_each_procedure(tmp_path):
     assert "def P1(v0):" in out and "def P0():" in out
     assert "    6| RETURN Fib(n - 1) + Fib(n - 2)" in out
     # the overflow check of n - 1 stays in the translation, marked with its APRIL position
-    assert "f_overflow('I'" in out
+    assert "f_wide('I'" in out
     assert any(line.rstrip().endswith("# 6:10") for line in out.splitlines())
 
 

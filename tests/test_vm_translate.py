@@ -165,3 +165,76 @@ def test_the_arrays_of_enclosing_procedures_are_fetched_once_and_stay_right():
     prog = compile_source(src, "t.mod")
     deepest = next(i for i, c in enumerate(prog.codes) if c.name.endswith("Deepest"))
     assert "u2_" in Translator(prog, deepest, "t").translate()
+
+
+CHAIN_HEAD = HEAD + "VAR a: ARRAY [0..18] OF INTEGER; r, c: INTEGER; s: [0..300]; k: CARDINAL;\nBEGIN\n"
+
+
+@pytest.mark.parametrize(
+    "before, statement, message",
+    [
+        (
+            "r := 2147483640; c := 0",
+            "a[r - c + 10 - 1] := 1",
+            "6:5: runtime error: INTEGER overflow (result 2147483650)",
+        ),
+        (
+            "r := -2147483647; c := 5",
+            "a[r - c + 10] := 1",
+            "6:5: runtime error: INTEGER overflow (result -2147483652)",
+        ),
+        (
+            "r := -2147483648",
+            "a[r - 1 + 10] := 1",
+            "6:5: runtime error: INTEGER overflow (result -2147483649)",
+        ),
+        (
+            "r := 20; c := 0",
+            "a[r - c + 10 - 1] := 1",
+            "6:5: runtime error: array index 29 is out of range [0..18]",
+        ),
+        (
+            "r := 0; c := 20",
+            "a[r - c + 10 - 1] := 1",
+            "6:5: runtime error: array index -11 is out of range [0..18]",
+        ),
+        ("r := 2147483647", "c := a[r + 1]", "6:10: runtime error: INTEGER overflow (result 2147483648)"),
+        ("r := 18", "c := a[r + 1]", "6:10: runtime error: array index 19 is out of range [0..18]"),
+        (
+            "",
+            "FOR r := 1 TO 18 DO a[r + 1] := r END",
+            "6:25: runtime error: array index 19 is out of range [0..18]",
+        ),
+        ("r := 2147483647", "s := r + 1", "6:8: runtime error: INTEGER overflow (result 2147483648)"),
+        ("r := 300", "s := r + 1", "6:3: runtime error: value 301 is out of range [0..300]"),
+        ("k := 4294967295", "r := a[k + 1]", "6:10: runtime error: CARDINAL overflow (result 4294967296)"),
+        (
+            "r := 2000000000; c := 2000000000",
+            "r := r + c",
+            "6:8: runtime error: INTEGER overflow (result 4000000000)",
+        ),
+        ("r := 9; c := 3", "a[r - c + 10 - 1] := 7; r := 2000000000 + a[15]; WriteInt(r + 100000000, 0)", ""),
+    ],
+)
+def test_an_index_test_stands_for_the_overflow_checks_of_its_chain(before, statement, message):
+    """``a[r - c + 10 - 1]``: the overflow checks of the chain are written in the failing branch of
+    the index test (a result in [0..18] leaves each value of the chain in range): a fault of the
+    chain is still reported first, at its own position, as gm2 reports it."""
+    r = run_source(f"{CHAIN_HEAD}  {before};\n  {statement};\n  WriteLn\nEND T.\n", "t.mod")
+    if message:
+        assert r.status == 3 and f"t.mod:{message}" in r.stderr, r.stderr
+    else:
+        assert (r.status, r.stdout) == (0, "2100000007\n"), r.stderr
+
+
+def test_the_overflow_checks_of_an_index_chain_are_inside_its_test():
+    from april_lang.driver import compile_source
+    from april_lang.vm.translator import Translator
+
+    src = CHAIN_HEAD + "  a[r - c + 10 - 1] := 1; a[r + 1] := 2\nEND T.\n"
+    lines = Translator(compile_source(src, "t.mod"), 0, "t").translate().splitlines()
+    tests = [n for n, text in enumerate(lines) if text.strip().startswith("if ") and text.endswith(":")]
+    assert len(tests) == 2
+    for n in tests:
+        assert "f_wide" in lines[n + 1] and lines[n + 1].startswith(" " * 8)
+    assert all(text.startswith(" " * 8) for text in lines if "f_wide" in text)

@@ -11,6 +11,7 @@ one line of host code. Expressions that a store could change are evaluated into 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 from april_lang.ast import Pos
 from april_lang.chunk import Code, Program
@@ -61,6 +62,18 @@ def fixed_enclosing_aggregates(prog: Program, code: Code) -> set[tuple[int, int]
     return out
 
 
+@dataclass
+class Pending:
+    """The overflow checks of a chain of whole-number operations, held back so that the test of the
+    index (or subrange) the chain's result goes into can stand for them: ``t1 = r - c; t2 = t1 + 9``
+    then ``a[t2]`` of an ARRAY [0..18]. values are (kind, d): a result of the chain, final - d, that
+    must lie in the kind's range; lines are the checks as (indent, text, position), in their order."""
+
+    final: str
+    values: list[tuple[str, int]]
+    lines: list[tuple[int, str, Pos]]
+
+
 class Emitter:
     """Lines of one generated function, and the symbolic operand stack."""
 
@@ -107,6 +120,7 @@ class Emitter:
         # bounds known where the code being written runs: fixed host local -> (lowest, highest)
         self.facts: dict[str, tuple[int, int]] = {}
         self.constant_slots: dict[str, str] = {}  # host locals whose loads are a literal
+        self.pending: Pending | None = None  # checks not yet written (checks.py)
         # where the translation is: the instruction, the block, the stack depth each block expects
         self.at = 0
         self.current = 0
@@ -142,8 +156,18 @@ class Emitter:
             self.line("if BUDGET < 0: f_budget()")
 
     def line(self, text: str) -> None:
+        if self.pending is not None:
+            self.settle()
         self.lines.append("    " * self.indent + text)
         self.positions.append(self.pos)
+
+    def settle(self) -> None:
+        """Write the checks held back: each where it was made (right after its operation, nothing
+        has been written since but the chain's own operations, which cannot fail)."""
+        pending, self.pending = self.pending, None
+        for indent, text, pos in pending.lines if pending is not None else ():
+            self.lines.append("    " * indent + text)
+            self.positions.append(pos)
 
     def temp(self, expr: str) -> str:
         self.ntemps += 1

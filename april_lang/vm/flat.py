@@ -93,6 +93,7 @@ class FlatFlow(ControlOps):
             self.instr(i, op, a, b)
             if op in TERMINATORS or (op in JUMPS and op != "JUMP"):
                 ended = True
+        self.settle()  # checks held back stay within their block
         if not ended:
             if end >= len(self.code.instrs):
                 self.line("return")

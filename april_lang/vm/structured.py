@@ -134,6 +134,7 @@ class StructuredFlow(ControlOps, FlowBounds):
             op, a, b = self.code.instrs[i]
             self.pos = self.code.positions[i]
             self.instr(i, op, a, b)
+        self.settle()  # checks held back stay within their block
         exit_, self.exit = self.exit, None
         if exit_ is None:
             if self.code.instrs[end - 1][0] in TERMINATORS:

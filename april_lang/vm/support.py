@@ -2,7 +2,7 @@
 of docs/contract.md), Modula-2's DIV and MOD, TRUNC, sets, copies of arrays and records, strings, and
 the references a native procedure receives for a VAR argument.
 
-The fast paths of the checks are inline in the generated code (``if not lo <= i <= hi: f_index(...)``);
+The fast paths of the checks are inline in the generated code (``if i < lo or i > hi: f_index(...)``);
 these functions run only once a check has failed, or for operations that are rare.
 """
 
@@ -34,6 +34,15 @@ class VMFault(Exception):
 
 def f_overflow(kind: str, value: int) -> None:
     raise VMFault(f"{KIND_NAMES[kind]} overflow (result {value})")
+
+
+def f_wide(kind: str, value: int) -> None:
+    """A whole number past the window the inline test admits (``|value| < 2**30``: CPython compares
+    ints of one 30-bit digit on a fast path, INTEGER's own bounds are two digits): the overflow if
+    it is past the kind's range too, else nothing."""
+    lo, hi = RANGES[kind]
+    if not lo <= value <= hi:
+        f_overflow(kind, value)
 
 
 def f_index(i: int, lo: int, hi: int) -> None:

@@ -52,6 +52,7 @@ class Translator(StructuredFlow, FlatFlow, ExpressionOps, CheckOps, StatementOps
                 self.structured_body(flow)
             except (Unstructured, RecursionError):
                 del self.lines[body_start:], self.positions[body_start:]
+                self.pending = None
                 self.entry_depth, self.indent, self.structured = {0: 0}, 1, False
                 self.cuts = []
         if not self.structured:
