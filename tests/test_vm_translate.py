@@ -238,3 +238,50 @@ def test_the_overflow_checks_of_an_index_chain_are_inside_its_test():
     for n in tests:
         assert "f_wide" in lines[n + 1] and lines[n + 1].startswith(" " * 8)
     assert all(text.startswith(" " * 8) for text in lines if "f_wide" in text)
+
+
+SIDE_EFFECTS = """MODULE T;
+FROM InOut IMPORT WriteInt, WriteLn;
+VAR g, i: INTEGER; a: ARRAY [0..9] OF INTEGER;
+
+PROCEDURE Bump(VAR x: INTEGER): INTEGER;
+BEGIN x := x + 10; RETURN x END Bump;
+
+PROCEDURE G(): INTEGER;
+BEGIN g := g * 2; a[1] := a[1] + 5; RETURN g END G;
+
+PROCEDURE P(VAR x: INTEGER; n: INTEGER): INTEGER;
+VAR k, m: INTEGER;
+BEGIN
+  k := n; m := k + Bump(x) + x + k;
+  k := k + Bump(k) + k;
+  x := x + Bump(x) * x;
+  RETURN m + k + x
+END P;
+
+BEGIN
+  g := 3; i := 1;
+  a[1] := 2;
+  i := g + G() + g;  WriteInt(i, 0); WriteLn;
+  a[i MOD 10] := a[1] + G() + a[1]; WriteInt(a[i MOD 10], 0); WriteLn;
+  i := 4;
+  WriteInt(P(i, i), 0); WriteInt(i, 4); WriteLn;
+  INC(a[G() MOD 10], G()); WriteInt(a[2], 0); WriteInt(a[4], 4); WriteLn;
+  i := 2; a[i] := 7; i := a[i] + i; WriteInt(i, 0); WriteLn
+END T.
+"""
+
+
+def test_operands_read_before_a_call_that_changes_them_keep_their_value():
+    """The VM reads operands left to right: an operand read before a call keeps the value it had,
+    whatever the call stores (a global, an element, a VAR parameter); only stores flush the pending
+    reads they can change (a store to a procedure's own local the reads of that local, any other
+    store and a call the reads of memory). gm2 leaves the order open (it calls first here)."""
+    r = run_source(SIDE_EFFECTS, "t.mod")
+    assert (r.status, r.stdout) == (0, "15\n31\n658 590\n0  48\n9\n"), r.stderr
+    monkeypatch = pytest.MonkeyPatch()
+    monkeypatch.setattr(translator, "analyse", lambda *args: None)
+    try:
+        assert run_source(SIDE_EFFECTS, "t.mod").stdout == r.stdout
+    finally:
+        monkeypatch.undo()

@@ -11,6 +11,7 @@ one line of host code. Expressions that a store could change are evaluated into 
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 
 from april_lang.ast import Pos
@@ -20,6 +21,13 @@ from april_lang.vm.support import is_flat
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
 if TYPE_CHECKING:
     from typing import Any
+
+
+# the host locals only the code being translated stores into: its own locals and the body's
+# private globals
+HOST_LOCAL = re.compile(r"[vg]\d+")
+# an expression that reads no memory, given it has no "[": names, literals, operators, conversions
+PURE = re.compile(r"[\w\s.+\-*/%<>=!&|^~(),]*")
 
 
 def is_atom(e: str) -> bool:
@@ -186,13 +194,24 @@ class Emitter:
         return self.stack.pop()
 
     def pop_atom(self) -> str:
+        """The top entry as something that can be read more than once: a host local of this code
+        stays itself (only its own stores change it, and they flush the stack first)."""
         e = self.stack.pop()
-        return e if self.atom(e) else self.temp(e)
+        return e if self.atom(e) or HOST_LOCAL.fullmatch(e) else self.temp(e)
 
-    def flush(self) -> None:
-        """Evaluate pending loads now, before a statement that may store."""
+    def flush(self, stored: str | None = None) -> None:
+        """Evaluate pending loads now, before a statement that may store: the entries that read the
+        host local stored (its name), or for a store elsewhere or a call (stored None) the entries
+        that read memory (a list, the frame, the globals); an expression of host locals and
+        literals only is left as it is."""
         for i, e in enumerate(self.stack):
-            if not self.atom(e):
+            if self.atom(e):
+                continue
+            if stored is None:
+                changed = "[" in e or "len(" in e or not PURE.fullmatch(e)
+            else:
+                changed = re.search(rf"\b{stored}\b", e) is not None
+            if changed:
                 self.stack[i] = self.temp(e)
 
     def spill(self) -> None:

@@ -4,7 +4,7 @@ the pending loads it could change have been evaluated (``flush``)."""
 
 from __future__ import annotations
 
-from april_lang.vm.emitter import Emitter
+from april_lang.vm.emitter import HOST_LOCAL, Emitter
 from april_lang.vm.support import cells, is_flat
 
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
@@ -16,14 +16,15 @@ class StatementOps(Emitter):
     """Stores, copies and the heap."""
 
     def op_STORE_L(self, a: int, b: Any) -> None:
-        v = self.pop()
-        self.flush()
-        self.line(f"{self.local(a) if self.code.level else self.glob(a)} = {v}")
+        self.store_variable(self.local(a) if self.code.level else self.glob(a))
 
     def op_STORE_G(self, a: int, b: Any) -> None:
+        self.store_variable(self.glob(a))
+
+    def store_variable(self, name: str) -> None:
         v = self.pop()
-        self.flush()
-        self.line(f"{self.glob(a)} = {v}")
+        self.flush(name if HOST_LOCAL.fullmatch(name) else None)
+        self.line(f"{name} = {v}")
 
     def op_STORE_UP(self, a: int, b: int) -> None:
         v = self.pop()
