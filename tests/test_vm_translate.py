@@ -285,3 +285,110 @@ def test_operands_read_before_a_call_that_changes_them_keep_their_value():
         assert run_source(SIDE_EFFECTS, "t.mod").stdout == r.stdout
     finally:
         monkeypatch.undo()
+
+
+FLOW_PROGRAM = """MODULE T;
+FROM InOut IMPORT WriteInt, WriteLn;
+VAR a: ARRAY [0..29999] OF INTEGER; n, r: INTEGER;
+
+PROCEDURE F(VAR v: ARRAY OF INTEGER; i, j: INTEGER): INTEGER;
+VAR x, k: INTEGER;
+BEGIN
+  %s
+END F;
+
+BEGIN
+  FOR n := 0 TO 29999 DO a[n] := n MOD 7 END;
+  %s
+END T.
+"""
+
+
+@pytest.mark.parametrize(
+    "body, main, expected",
+    [
+        (
+            "WHILE v[i] < 10 DO i := i + 1 END; RETURN i",
+            "r := F(a, 0, 0)",
+            "8:11: runtime error: array index 30000 is out of range [0..29999]",
+        ),
+        (
+            "x := v[i]; IF x > 0 THEN i := i + 100000 END; RETURN v[i]",
+            "r := F(a, 29999, 0)",
+            "8:58: runtime error: array index 129999 is out of range [0..29999]",
+        ),
+        ("x := v[i]; IF x > 0 THEN i := i + 1 END; RETURN v[i]", "WriteInt(F(a, 7, 0), 0); WriteLn", "0\n"),
+        (
+            "i := 0; LOOP x := v[i]; i := i * 2 + 1; IF i > 100000 THEN EXIT END END; RETURN x",
+            "r := F(a, 0, 0)",
+            "8:23: runtime error: array index 32767 is out of range [0..29999]",
+        ),
+        (
+            "x := v[i]; RETURN i * 100000",
+            "r := F(a, 29999, 0)",
+            "8:21: runtime error: INTEGER overflow (result 2999900000)",
+        ),
+        ("x := v[i]; RETURN i * 1000", "WriteInt(F(a, 29999, 0), 0); WriteLn", "29999000\n"),
+        (
+            "x := v[j]; i := j; j := j + 40000; x := v[i]; RETURN v[j]",
+            "r := F(a, 0, 29999)",
+            "8:58: runtime error: array index 69999 is out of range [0..29999]",
+        ),
+        (
+            "x := v[i]; IF x = 3 THEN i := -1 END; RETURN v[i]",
+            "r := F(a, 3, 0)",
+            "8:50: runtime error: array index -1 is out of range [0..29999]",
+        ),
+        (
+            "WHILE v[i] >= 0 DO i := i - 1 END; RETURN i",
+            "r := F(a, 100, 0)",
+            "8:11: runtime error: array index -1 is out of range [0..29999]",
+        ),
+        (
+            "x := v[i]; i := i + 2147483000; RETURN i + 1000",
+            "r := F(a, 29999, 0)",
+            "8:19: runtime error: INTEGER overflow (result 2147512999)",
+        ),
+        (
+            "k := 0; WHILE i <= j DO x := v[i]; v[i] := v[j]; v[j] := x; i := i + 1; j := j - 1;"
+            " k := k + 1 END; RETURN k + v[0] * 10 + v[29999]",
+            "WriteInt(F(a, 0, 29999), 0); WriteLn",
+            "15040\n",
+        ),
+        (
+            "x := v[i]; RETURN v[i - 1]",
+            "r := F(a, 0, 0)",
+            "8:23: runtime error: array index -1 is out of range [0..29999]",
+        ),
+        (
+            "k := 0; FOR x := i TO j DO k := k + v[x] END; RETURN k",
+            "r := F(a, 29990, 30000)",
+            "8:41: runtime error: array index 30000 is out of range [0..29999]",
+        ),
+    ],
+)
+def test_what_passed_checks_tell_leaves_the_checks_that_can_fail(body, main, expected):
+    """A check passed (v[i]: 0 <= i <= HIGH(v)) is known until a store into i: in the same block,
+    and in the blocks it dominates when no block on a way there stores into i. The checks it makes
+    needless are left out (i + 1 cannot overflow, v[i] again needs no test); the ones that can
+    still fail stay, each with its position."""
+    r = run_source(FLOW_PROGRAM % (body, main), "t.mod")
+    if expected.endswith("\n"):
+        assert (r.status, r.stdout) == (0, expected), r.stderr
+    else:
+        assert r.status == 3 and f"t.mod:{expected}" in r.stderr, r.stderr
+
+
+def test_a_partition_loop_checks_only_where_its_index_moves():
+    """Quicksort's partition: v[i] is checked in the WHILE that moves i; the swap after both loops
+    (i and j checked, not changed since) and i + 1 (i <= HIGH(v)) need no check."""
+    from april_lang.driver import compile_source
+    from april_lang.vm.translator import Translator
+
+    body = (
+        "WHILE i <= j DO WHILE v[i] < 5 DO i := i + 1 END; WHILE v[j] > 5 DO j := j - 1 END;"
+        " IF i <= j THEN x := v[i]; v[i] := v[j]; v[j] := x; i := i + 1; j := j - 1 END END; RETURN i"
+    )
+    prog = compile_source(FLOW_PROGRAM % (body, "r := F(a, 0, 29999)"), "t.mod")
+    source = Translator(prog, 1, "t").translate()
+    assert source.count("f_index") == 2 and "f_wide" not in source and "f_overflow" not in source, source

@@ -13,6 +13,7 @@ from april_lang.vm.emitter import Emitter
 from april_lang.vm.structure import Flow, dominates
 
 INFINITE = 2**63
+MAX_FLOW_BLOCKS = 400  # beyond this many blocks nothing is carried between blocks (the search is quadratic)
 
 
 class FlowBounds(Emitter):
@@ -103,3 +104,66 @@ class FlowBounds(Emitter):
                     return int(self.prog.constants[instrs[j][1]])
                 return None
         return None
+
+    def block_stores(self, flow: Flow) -> dict[int, set[str]]:
+        """Block -> the host locals its instructions store into."""
+        instrs = self.code.instrs
+        out: dict[int, set[str]] = {}
+        for b in flow.rpo:
+            names = (
+                self.variable_of(op, a) for op, a, _ in instrs[b : flow.end[b]] if op[:4] in ("STOR", "REF_")
+            )
+            out[b] = {name for name in names if name is not None}
+        return out
+
+    @staticmethod
+    def all_preds(flow: Flow) -> dict[int, list[int]]:
+        """Block -> its predecessors, the back edges' too."""
+        out: dict[int, list[int]] = {b: [] for b in flow.rpo}
+        for b in flow.rpo:
+            for s in flow.succs[b]:
+                if s in out:
+                    out[s].append(b)
+        return out
+
+    def inherited(self, x: int) -> tuple[dict[str, tuple[int, int]], dict[str, frozenset[str]]]:
+        """What the checks passed by the end of x's immediate dominator tell at x's start: every
+        path to x comes through it, so what holds there holds at x for the host locals that no
+        block on a way from there to x (not through the dominator again) stores into."""
+        flow = self.flow
+        if x == flow.rpo[0] or len(flow.rpo) > MAX_FLOW_BLOCKS:
+            return {}, {}
+        d = flow.idom[x]
+        if d not in self.exit_facts:
+            return {}, {}
+        facts, highs = self.exit_facts[d]
+        killed = self.stored_between(d, x)
+        facts = {name: v for name, v in facts.items() if name not in killed}
+        highs = {name: v for name, v in highs.items() if name not in killed}
+        for name, (lo, hi) in self.edge_facts.get(x, {}).items():
+            known_lo, known_hi = facts.get(name, (-INFINITE, INFINITE))
+            facts[name] = (max(lo, known_lo), min(hi, known_hi))
+        return facts, highs
+
+    def stored_between(self, d: int, x: int) -> set[str]:
+        """The host locals stored into on a way from the end of block d to the start of block x
+        that does not pass through d again: the blocks both reachable from d and reaching x."""
+        flow = self.flow
+        after: set[int] = set()
+        todo = [s for s in flow.succs[d] if s != d]
+        while todo:
+            b = todo.pop()
+            if b not in after:
+                after.add(b)
+                todo += [s for s in flow.succs[b] if s != d]
+        before: set[int] = set()
+        todo = [p for p in self.flow_preds[x] if p != d]
+        while todo:
+            b = todo.pop()
+            if b not in before:
+                before.add(b)
+                todo += [p for p in self.flow_preds[b] if p != d]
+        out: set[str] = set()
+        for b in after & before:
+            out |= self.stores[b]
+        return out

@@ -8,6 +8,8 @@ whose result is an index are written in the failing branch of the index test, wh
 
 from __future__ import annotations
 
+import re
+
 from april_lang.ast import Pos
 from april_lang.vm.emitter import Emitter, Pending
 from april_lang.vm.support import RANGES
@@ -18,6 +20,17 @@ if TYPE_CHECKING:
 
 INFINITE = 2**63
 FAST = 2**30 - 1  # the largest magnitude of a one-digit int of CPython
+LITERAL = re.compile(r"\d+|\(-\d+\)")
+
+
+def interval(sym: str, a: tuple[int, int], b: tuple[int, int]) -> tuple[int, int]:
+    """The bounds of a + b, a - b or a * b given the bounds of a and b."""
+    if sym == "+":
+        return a[0] + b[0], a[1] + b[1]
+    if sym == "-":
+        return a[0] - b[1], a[1] - b[0]
+    products = [a[0] * b[0], a[0] * b[1], a[1] * b[0], a[1] * b[1]]
+    return min(products), max(products)
 
 
 class CheckOps(Emitter):
@@ -28,9 +41,6 @@ class CheckOps(Emitter):
         the result cannot leave it on the other side (its operands are in range). The check is held
         back (``self.pending``) for an index or range test that can stand for it; chained, the
         checks held back of this operation's operand, which this one continues."""
-        if side == "none":
-            self.push(f"({expr})")  # nothing to check: the expression itself, no temporary
-            return
         t = self.temp(expr)
         if kind not in RANGES:
             self.push(t)
@@ -53,40 +63,44 @@ class CheckOps(Emitter):
             self.pending = Pending(t, [*chained.values, (kind, 0)], [*chained.lines, own])
         self.push(t)
 
+    def operand_bounds(self, e: str, kind: str, checked: bool) -> tuple[int, int]:
+        """What is known of an operand: a literal, or the bounds the flow tells; checked, the
+        operand's own check has passed by the time the result is computed (it is in range)."""
+        if LITERAL.fullmatch(e):
+            return int(e.strip("()")), int(e.strip("()"))
+        lo, hi = self.known(e)
+        if checked:
+            lo, hi = max(lo, RANGES[kind][0]), min(hi, RANGES[kind][1])
+        return lo, hi
+
     def binop(self, sym: str, kind: str) -> None:
         y = self.pop()
         x = self.pop()
-        if kind == "R":
+        if kind == "R" or kind not in RANGES:
             self.push(f"({x} {sym} {y})")
             return
-        # With a literal operand n >= 0: x + n >= x and x - n <= x; a CARDINAL times n stays >= 0.
-        side = "both"
-        result = None
-        held = self.pending is not None and self.pending.final == x  # x's own check not yet made
-        if sym in "+-" and y.isdigit() and x in self.facts and kind in RANGES:
-            lo, hi = self.facts[x]
-            if not held:
-                lo, hi = max(lo, RANGES[kind][0]), min(hi, RANGES[kind][1])  # x itself is in range
-            result = (lo + int(y), hi + int(y)) if sym == "+" else (lo - int(y), hi - int(y))
-            if RANGES[kind][0] <= result[0] and result[1] <= RANGES[kind][1]:
-                side = "none"  # the bounds known of x say it cannot overflow
+        # The check of the result runs after its operands' checks: with each operand in range, the
+        # result can leave the kind's range on one side only (x + 5), or on none (what the flow
+        # tells of the operands: i + 1 where i <= HIGH(v) is known).
+        kmin, kmax = RANGES[kind]
+        lo, hi = interval(sym, self.operand_bounds(x, kind, True), self.operand_bounds(y, kind, True))
+        side = {(True, True): "none", (True, False): "high", (False, True): "low"}.get(
+            (kmin <= lo, hi <= kmax), "both"
+        )
         if side == "none":
-            pass
-        elif sym == "+" and (y.isdigit() or x.isdigit()):
-            side = "high"
-        elif sym == "-" and y.isdigit():
-            side = "low"
-        elif sym == "*" and kind == "C" and (y.isdigit() or x.isdigit()):
-            side = "high"
+            self.push(f"({x} {sym} {y})")  # nothing to check: the expression itself, no temporary
+            self.facts[self.stack[-1]] = (lo, hi)
+            return
         chained = None
-        if side != "none" and sym in "+-" and y.isdigit() and held and self.pending is not None:
+        if sym in "+-" and y.isdigit() and self.pending is not None and self.pending.final == x:
             # x's checks held back go on with this one: the result is x + n, x is the result - n
-            chained, self.pending = self.pending, None
             d = int(y) if sym == "+" else -int(y)
-            chained = Pending(x, [(k, v + d) for k, v in chained.values], chained.lines)
+            chained = Pending(x, [(k, v + d) for k, v in self.pending.values], self.pending.lines)
+            self.pending = None
         self.checked(f"{x} {sym} {y}", kind, side, chained)
-        if result is not None and side != "none":
-            self.facts[self.stack[-1]] = result  # the exact value (before its check)
+        # the exact value (before its check); x's check held back in the chain may yet fail
+        xs = self.operand_bounds(x, kind, chained is None)
+        self.facts[self.stack[-1]] = interval(sym, xs, self.operand_bounds(y, kind, True))
 
     def test_standing_for(self, e: str, lo: int, hi: int) -> list[tuple[int, str, Pos]] | None:
         """The checks held back of e when the test lo <= e <= hi implies them all: each value of the
@@ -167,7 +181,7 @@ class CheckOps(Emitter):
         i = self.pop_atom()
         if i.lstrip("-").isdigit() and lo <= int(i) <= hi:
             return str(int(i) - lo)
-        low, high = self.facts.get(i, (-INFINITE, INFINITE))
+        low, high = self.known(i)
         fail = f"f_index({i}, {lo}, {hi})"
         held = self.test_standing_for(i, max(lo, low), min(hi, high))
         if low < lo and high > hi:
@@ -178,13 +192,28 @@ class CheckOps(Emitter):
             self.guarded(f"{i} > {hi}", fail, held)  # known not below lo
         elif held is not None:
             pass  # known within [lo..hi]: so are the values of the chain, their checks cannot fail
+        self.learn(i, (lo, hi))
         return i if lo == 0 else f"{i} - {lo}" if lo > 0 else f"{i} + {-lo}"
 
     def open_index(self) -> tuple[str, str]:
         i = self.pop_atom()
         arr = self.pop_atom()
         high = self.high(arr)
-        self.line(f"if {i} < 0 or {i} > {high}: f_index({i}, 0, {high})")
+        if arr not in self.highs:  # HIGH of an array that is not a parameter: from its length
+            self.line(f"if {i} < 0 or {i} > {high}: f_index({i}, 0, {high})")
+            return arr, i
+        low, top = self.known(i)
+        below = arr in self.flow_highs.get(i, ())  # a check of v[i] has passed, i is unchanged since
+        held = self.test_standing_for(i, max(0, low), min(top, self.longest_array() - 1))
+        fail = f"f_index({i}, 0, {high})"
+        if low < 0 and not below:
+            self.guarded(f"{i} < 0 or {i} > {high}", fail, held)
+        elif low < 0:
+            self.guarded(f"{i} < 0", fail, held)
+        elif not below:
+            self.guarded(f"{i} > {high}", fail, held)
+        # 0 <= i <= HIGH(v) from here on; no array has more elements than the longest the program makes
+        self.learn(i, (0, self.longest_array() - 1), frozenset([arr]))
         return arr, i
 
     def op_INDEX(self, a: int, b: int) -> None:
@@ -241,10 +270,11 @@ class CheckOps(Emitter):
         if v.lstrip("-").isdigit() and a <= int(v) <= b:
             self.push(v)
             return
-        low, high = self.facts.get(v, (-INFINITE, INFINITE))
+        low, high = self.known(v)
         held = self.test_standing_for(v, max(a, low), min(b, high))
         if low < a or high > b:
             self.guarded(f"{v} < {a} or {v} > {b}", f"f_range({v}, {a}, {b})", held)
+        self.learn(v, (a, b))
         self.push(v)
 
     def op_TRUNC(self, a: Any, b: Any) -> None:

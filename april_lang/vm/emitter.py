@@ -30,6 +30,28 @@ HOST_LOCAL = re.compile(r"[vg]\d+")
 PURE = re.compile(r"[\w\s.+\-*/%<>=!&|^~(),]*")
 
 
+UNKNOWN = (-(2**63), 2**63)
+
+
+def array_length(k: Any) -> int:
+    """The longest list a constant makes an array of: a string argument (its characters and 0C),
+    a template (shape, value) of an array or a record, and the arrays nested in it."""
+    if isinstance(k, str):
+        return len(k) + 1
+    if not (isinstance(k, tuple) and len(k) == 2 and isinstance(k[0], tuple) and isinstance(k[1], list)):
+        return 0
+    return nested_length(k[0], k[1])
+
+
+def nested_length(shape: Any, value: Any) -> int:
+    if shape is None or not isinstance(value, list):
+        return 0
+    kind, inner = shape
+    if kind == "A":
+        return max(len(value), nested_length(inner, value[0]) if inner is not None and value else 0)
+    return max([0, *(nested_length(s, v) for s, v in zip(inner, value, strict=False))])
+
+
 def is_atom(e: str) -> bool:
     """Entries of the symbolic stack that no store can change: temporaries and literals."""
     if e[0] == "t" and e[1:].isdigit():
@@ -127,8 +149,15 @@ class Emitter:
         self.ups_used: set[tuple[int, int]] = set()
         # bounds known where the code being written runs: fixed host local -> (lowest, highest)
         self.facts: dict[str, tuple[int, int]] = {}
+        # bounds learnt by the checks the code being written has passed, of host locals the code
+        # stores into (a store forgets them; structured.py carries them from block to block where
+        # no store can come between): name -> (lowest, highest), and the open arrays whose HIGH
+        # bounds the name (an index check of v[i] passed: 0 <= i <= HIGH(v))
+        self.flow_facts: dict[str, tuple[int, int]] = {}
+        self.flow_highs: dict[str, frozenset[str]] = {}
         self.constant_slots: dict[str, str] = {}  # host locals whose loads are a literal
         self.pending: Pending | None = None  # checks not yet written (checks.py)
+        self.longest: int | None = None  # longest_array, once asked
         # where the translation is: the instruction, the block, the stack depth each block expects
         self.at = 0
         self.current = 0
@@ -180,10 +209,39 @@ class Emitter:
     def temp(self, expr: str) -> str:
         self.ntemps += 1
         name = f"t{self.ntemps}"
-        if expr in self.facts:
-            self.facts[name] = self.facts[expr]  # what is known of a variable holds for its copy
+        known = self.known(expr)
+        if known != UNKNOWN:
+            self.facts[name] = known  # what is known of a variable holds for its copy
         self.line(f"{name} = {expr}")
         return name
+
+    def known(self, e: str) -> tuple[int, int]:
+        """The bounds known of the value of e where the code being written runs."""
+        lo, hi = self.facts.get(e, UNKNOWN)
+        if e in self.flow_facts:
+            flo, fhi = self.flow_facts[e]
+            lo, hi = max(lo, flo), min(hi, fhi)
+        return lo, hi
+
+    def learn(self, name: str, bounds: tuple[int, int], highs: frozenset[str] = frozenset()) -> None:
+        """A check on a host local has passed (or a value of known bounds was stored in it)."""
+        if HOST_LOCAL.fullmatch(name) is None:
+            return
+        lo, hi = self.flow_facts.get(name, UNKNOWN)
+        self.flow_facts[name] = (max(lo, bounds[0]), min(hi, bounds[1]))
+        if highs:
+            self.flow_highs[name] = self.flow_highs.get(name, frozenset()) | highs
+
+    def forget(self, name: str) -> None:
+        self.flow_facts.pop(name, None)
+        self.flow_highs.pop(name, None)
+
+    def longest_array(self) -> int:
+        """The most elements an array of the program can have: every array is a copy of a template
+        of its constants or a string constant's characters (and 0C); copies keep the length."""
+        if self.longest is None:
+            self.longest = max([2, *(array_length(k) for k in self.prog.constants)])
+        return self.longest
 
     def push(self, e: str) -> None:
         if len(e) > 240:

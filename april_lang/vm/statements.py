@@ -4,7 +4,7 @@ the pending loads it could change have been evaluated (``flush``)."""
 
 from __future__ import annotations
 
-from april_lang.vm.emitter import HOST_LOCAL, Emitter
+from april_lang.vm.emitter import HOST_LOCAL, UNKNOWN, Emitter
 from april_lang.vm.support import cells, is_flat
 
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
@@ -25,6 +25,10 @@ class StatementOps(Emitter):
         v = self.pop()
         self.flush(name if HOST_LOCAL.fullmatch(name) else None)
         self.line(f"{name} = {v}")
+        bounds, highs = self.known(v), self.flow_highs.get(v, frozenset())
+        self.forget(name)
+        if bounds != UNKNOWN or highs:
+            self.learn(name, bounds, highs)  # what is known of the value stored
 
     def op_STORE_UP(self, a: int, b: int) -> None:
         v = self.pop()
