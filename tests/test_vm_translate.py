@@ -365,6 +365,43 @@ END T.
             "r := F(a, 29990, 30000)",
             "8:41: runtime error: array index 30000 is out of range [0..29999]",
         ),
+        # a test of the branch bounds i on its only way in; a FOR limit known bounds the counter
+        (
+            "IF i < 30000 THEN RETURN v[i] END; RETURN 0",
+            "r := F(a, -1, 0)",
+            "8:30: runtime error: array index -1 is out of range [0..29999]",
+        ),
+        (
+            "IF i >= 0 THEN RETURN v[i] END; RETURN 0",
+            "r := F(a, 30000, 0)",
+            "8:27: runtime error: array index 30000 is out of range [0..29999]",
+        ),
+        (
+            "IF i < 100 THEN k := 1 ELSE k := 2 END; RETURN v[i + 1]",
+            "r := F(a, 29999, 0)",
+            "8:52: runtime error: array index 30000 is out of range [0..29999]",
+        ),
+        (
+            "k := 0; WHILE i < 29999 DO k := k + v[i + 1]; i := i + 1 END; RETURN k",
+            "WriteInt(F(a, 0, 0), 0); WriteLn",
+            "89995\n",
+        ),
+        (
+            "k := 0; WHILE i < 29999 DO k := k + v[i + 1]; i := i + 1 END; RETURN k",
+            "r := F(a, -5, 0)",
+            "8:41: runtime error: array index -4 is out of range [0..29999]",
+        ),
+        (
+            "k := 0; FOR x := 10 TO 2 BY -1 DO FOR j := 1 TO x DO k := k + v[j + 29990] END END; RETURN k",
+            "r := F(a, 0, 0)",
+            "8:67: runtime error: array index 30000 is out of range [0..29999]",
+        ),
+        (
+            "k := 0; FOR x := 10 TO 2 BY -1 DO FOR j := 1 TO x - 1 DO k := k + v[j + 29990] END END;"
+            " RETURN k",
+            "WriteInt(F(a, 0, 0), 0); WriteLn",
+            "150\n",
+        ),
     ],
 )
 def test_what_passed_checks_tell_leaves_the_checks_that_can_fail(body, main, expected):

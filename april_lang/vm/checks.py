@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 
 from april_lang.ast import Pos
-from april_lang.vm.emitter import Emitter, Pending
+from april_lang.vm.emitter import HOST_LOCAL, Emitter, Pending
 from april_lang.vm.support import RANGES
 
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
@@ -21,6 +21,15 @@ if TYPE_CHECKING:
 INFINITE = 2**63
 FAST = 2**30 - 1  # the largest magnitude of a one-digit int of CPython
 LITERAL = re.compile(r"\d+|\(-\d+\)")
+
+
+def offset(e: str, d: int) -> str:
+    """e + d as an index expression, the literals added up: (k + 1) - 1 is k."""
+    m = re.fullmatch(r"\(([vgt]\d+) ([+-]) (\d+)\)", e)
+    name, total = (m.group(1), d + int(m.group(3)) * (1 if m.group(2) == "+" else -1)) if m else (e, d)
+    if total == 0:
+        return name
+    return f"{name} + {total}" if total > 0 else f"{name} - {-total}"
 
 
 def interval(sym: str, a: tuple[int, int], b: tuple[int, int]) -> tuple[int, int]:
@@ -178,22 +187,26 @@ class CheckOps(Emitter):
             self.checked(f"abs({x})", a)
 
     def checked_index(self, lo: int, hi: int) -> str:
-        i = self.pop_atom()
-        if i.lstrip("-").isdigit() and lo <= int(i) <= hi:
+        i = self.pop()
+        if i.isdigit() and lo <= int(i) <= hi:
             return str(int(i) - lo)
         low, high = self.known(i)
+        if lo <= low and high <= hi:
+            # known within [lo..hi]: no test; so are the values of a chain held back for i, whose
+            # checks then cannot fail
+            self.test_standing_for(i, low, high)
+            return offset(i, -lo)
+        i = i if self.atom(i) or HOST_LOCAL.fullmatch(i) else self.temp(i)
         fail = f"f_index({i}, {lo}, {hi})"
         held = self.test_standing_for(i, max(lo, low), min(hi, high))
         if low < lo and high > hi:
             self.guarded(f"{i} < {lo} or {i} > {hi}", fail, held)
         elif low < lo:
             self.guarded(f"{i} < {lo}", fail, held)  # known not above hi
-        elif high > hi:
+        else:
             self.guarded(f"{i} > {hi}", fail, held)  # known not below lo
-        elif held is not None:
-            pass  # known within [lo..hi]: so are the values of the chain, their checks cannot fail
         self.learn(i, (lo, hi))
-        return i if lo == 0 else f"{i} - {lo}" if lo > 0 else f"{i} + {-lo}"
+        return offset(i, -lo)
 
     def open_index(self) -> tuple[str, str]:
         i = self.pop_atom()
@@ -229,7 +242,7 @@ class CheckOps(Emitter):
         i = self.checked_index(a, b)
         arr = self.pop_atom()
         self.push(arr)
-        self.push(i if self.atom(i) else self.temp(i))
+        self.push(i if self.atom(i) or HOST_LOCAL.fullmatch(i) else f"({i})")
 
     def op_REF_INDEX_OPEN(self, a: Any, b: Any) -> None:
         arr, i = self.open_index()

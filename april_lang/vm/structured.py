@@ -29,7 +29,7 @@ PART_LINES = 2000
 MAX_LOOP_NESTING = 16  # the host allows 20 statically nested blocks
 MAX_INDENT = 80  # and 100 levels of indentation
 
-BOUND = re.compile(r"\(([vg]\d+) (<|<=|>|>=|==|!=) (-?\d+)\)")
+BOUND = re.compile(r"\(([vg]\d+) (<|<=|>|>=|==|!=) (-?\d+|[vg]\d+)\)")
 
 
 class Unstructured(Exception):
@@ -196,24 +196,35 @@ class StructuredFlow(ControlOps, FlowBounds):
         self.lines[start - 1] = head.replace("if ", "elif ", 1)
 
     def branch_knowing(self, x: int, t: int, cond: str, holds: bool) -> set[int]:
-        """branch(x, t) where cond is known to hold (or not): a bound on a host local that no
-        instruction changes (``IF n < 2 THEN RETURN n END`` gives n >= 2 below), which lets the
-        checks of the code that only this branch reaches be left out (checks.py)."""
+        """branch(x, t) where cond is known to hold (or not): a bound on a host local against a
+        literal or another host local of known bounds (``IF n < 2 THEN RETURN n END`` gives n >= 2
+        below; ``k > limit`` false gives k <= the highest limit can be), which lets the checks of
+        the code that only this branch reaches be left out (checks.py). For a local no instruction
+        changes (or a FOR counter) it holds in all the code the branch leads to; for another, at the
+        start of t when x is its only way in (then what the flow carries takes it on)."""
         m = BOUND.fullmatch(cond)
-        if m is None or (m.group(1) not in self.fixed and m.group(1) not in self.bounded):
+        if m is None:
             return self.branch(x, t)
-        name, op, k = m.group(1), m.group(2), int(m.group(3))
+        name, op, other = m.group(1), m.group(2), m.group(3)
+        scoped = name in self.fixed or name in self.bounded
+        alone = t not in self.flow.loops and self.flow.preds.get(t) == [x]
+        if not scoped and not alone:
+            return self.branch(x, t)
         if not holds:
             op = {"<": ">=", "<=": ">", ">": "<=", ">=": "<", "==": "!=", "!=": "=="}[op]
-        lo, hi = self.facts.get(name, (-INFINITE, INFINITE))
+        k_lo, k_hi = (int(other), int(other)) if other[0] != "v" and other[0] != "g" else self.known(other)
+        lo, hi = self.known(name) if not scoped else self.facts.get(name, (-INFINITE, INFINITE))
         lo, hi = {
-            "<": (lo, min(hi, k - 1)),
-            "<=": (lo, min(hi, k)),
-            ">": (max(lo, k + 1), hi),
-            ">=": (max(lo, k), hi),
-            "==": (max(lo, k), min(hi, k)),
+            "<": (lo, min(hi, k_hi - 1)),
+            "<=": (lo, min(hi, k_hi)),
+            ">": (max(lo, k_lo + 1), hi),
+            ">=": (max(lo, k_lo), hi),
+            "==": (max(lo, k_lo), min(hi, k_hi)),
             "!=": (lo, hi),
         }[op]
+        if not scoped:
+            self.edge_facts[t] = {name: (lo, hi)}
+            return self.branch(x, t)
         saved = dict(self.facts)
         self.facts[name] = (lo, hi)
         try:
