@@ -402,6 +402,27 @@ END T.
             "WriteInt(F(a, 0, 0), 0); WriteLn",
             "150\n",
         ),
+        # an operation computed before is used again while its operands have not changed
+        (
+            "x := v[i + j]; i := i + 100000; RETURN v[i + j]",
+            "r := F(a, 5, 5)",
+            "8:44: runtime error: array index 100010 is out of range [0..29999]",
+        ),
+        (
+            "x := v[i + j]; IF x >= 0 THEN j := 30000 END; RETURN v[i + j]",
+            "r := F(a, 5, 5)",
+            "8:58: runtime error: array index 30005 is out of range [0..29999]",
+        ),
+        (
+            "k := 0; WHILE k < 3 DO x := v[i + j]; j := j + 15000; k := k + 1 END; RETURN x",
+            "r := F(a, 5, 5)",
+            "8:33: runtime error: array index 30010 is out of range [0..29999]",
+        ),
+        (
+            "x := v[i + j] + v[i + j] * 2; k := i + j; RETURN x + k + v[i + j]",
+            "WriteInt(F(a, 5, 5), 0); WriteLn",
+            "22\n",
+        ),
     ],
 )
 def test_what_passed_checks_tell_leaves_the_checks_that_can_fail(body, main, expected):

@@ -9,7 +9,7 @@ assigned holds in the code that test dominates.
 
 from __future__ import annotations
 
-from april_lang.vm.emitter import Emitter
+from april_lang.vm.emitter import Emitter, operands
 from april_lang.vm.structure import Flow, dominates
 
 INFINITE = 2**63
@@ -126,24 +126,26 @@ class FlowBounds(Emitter):
                     out[s].append(b)
         return out
 
-    def inherited(self, x: int) -> tuple[dict[str, tuple[int, int]], dict[str, frozenset[str]]]:
-        """What the checks passed by the end of x's immediate dominator tell at x's start: every
-        path to x comes through it, so what holds there holds at x for the host locals that no
-        block on a way from there to x (not through the dominator again) stores into."""
+    def inherited(self, x: int) -> tuple[dict, dict, dict]:
+        """What the checks passed by the end of x's immediate dominator tell at x's start, and the
+        operations computed there: every path to x comes through it, so what holds there holds at
+        x for the host locals that no block on a way from there to x (not through the dominator
+        again) stores into."""
         flow = self.flow
         if x == flow.rpo[0] or len(flow.rpo) > MAX_FLOW_BLOCKS:
-            return {}, {}
+            return {}, {}, {}
         d = flow.idom[x]
         if d not in self.exit_facts:
-            return {}, {}
-        facts, highs = self.exit_facts[d]
+            return {}, {}, {}
+        facts, highs, exprs = self.exit_facts[d]
         killed = self.stored_between(d, x)
         facts = {name: v for name, v in facts.items() if name not in killed}
         highs = {name: v for name, v in highs.items() if name not in killed}
+        exprs = {e: t for e, t in exprs.items() if not operands(e) & killed}
         for name, (lo, hi) in self.edge_facts.get(x, {}).items():
             known_lo, known_hi = facts.get(name, (-INFINITE, INFINITE))
             facts[name] = (max(lo, known_lo), min(hi, known_hi))
-        return facts, highs
+        return facts, highs, exprs
 
     def stored_between(self, d: int, x: int) -> set[str]:
         """The host locals stored into on a way from the end of block d to the start of block x

@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 
 from april_lang.ast import Pos
-from april_lang.vm.emitter import HOST_LOCAL, Emitter, Pending
+from april_lang.vm.emitter import HOST_LOCAL, TEMP, Emitter, Pending
 from april_lang.vm.support import RANGES
 
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
@@ -91,25 +91,36 @@ class CheckOps(Emitter):
         # The check of the result runs after its operands' checks: with each operand in range, the
         # result can leave the kind's range on one side only (x + 5), or on none (what the flow
         # tells of the operands: i + 1 where i <= HIGH(v) is known).
+        reuse = self.flow_exprs.get(f"{kind} {x} {sym} {y}")
+        if reuse is not None and reuse[1] == len(self.cuts):
+            self.push(reuse[0])  # computed and checked where it was, the operands unchanged since
+            return
         kmin, kmax = RANGES[kind]
         lo, hi = interval(sym, self.operand_bounds(x, kind, True), self.operand_bounds(y, kind, True))
         side = {(True, True): "none", (True, False): "high", (False, True): "low"}.get(
             (kmin <= lo, hi <= kmax), "both"
         )
-        if side == "none":
-            self.push(f"({x} {sym} {y})")  # nothing to check: the expression itself, no temporary
-            self.facts[self.stack[-1]] = (lo, hi)
-            return
         chained = None
         if sym in "+-" and y.isdigit() and self.pending is not None and self.pending.final == x:
             # x's checks held back go on with this one: the result is x + n, x is the result - n
             d = int(y) if sym == "+" else -int(y)
             chained = Pending(x, [(k, v + d) for k, v in self.pending.values], self.pending.lines)
             self.pending = None
-        self.checked(f"{x} {sym} {y}", kind, side, chained)
+        if side == "none" and chained is not None:
+            t = self.temp(f"{x} {sym} {y}")  # nothing of its own to check; the chain goes on
+            self.pending = Pending(t, chained.values, chained.lines)
+            self.push(t)
+        elif side == "none":
+            self.push(f"({x} {sym} {y})")  # nothing to check: the expression itself, no temporary
+            self.facts[self.stack[-1]] = (lo, hi)
+            return
+        else:
+            self.checked(f"{x} {sym} {y}", kind, side, chained)
         # the exact value (before its check); x's check held back in the chain may yet fail
         xs = self.operand_bounds(x, kind, chained is None)
         self.facts[self.stack[-1]] = interval(sym, xs, self.operand_bounds(y, kind, True))
+        if all(HOST_LOCAL.fullmatch(e) or TEMP.fullmatch(e) or LITERAL.fullmatch(e) for e in (x, y)):
+            self.flow_exprs[f"{kind} {x} {sym} {y}"] = (self.stack[-1], len(self.cuts))
 
     def test_standing_for(self, e: str, lo: int, hi: int) -> list[tuple[int, str, Pos]] | None:
         """The checks held back of e when the test lo <= e <= hi implies them all: each value of the

@@ -26,11 +26,23 @@ if TYPE_CHECKING:
 # the host locals only the code being translated stores into: its own locals and the body's
 # private globals
 HOST_LOCAL = re.compile(r"[vg]\d+")
+TEMP = re.compile(r"t\d+")
+NAME = re.compile(r"[A-Za-z_]\w*")
+
+
+def operands(expr: str) -> set[str]:
+    """The names an expression reads."""
+    return set(NAME.findall(expr))
+
+
 # an expression that reads no memory, given it has no "[": names, literals, operators, conversions
 PURE = re.compile(r"[\w\s.+\-*/%<>=!&|^~(),]*")
 
 
 UNKNOWN = (-(2**63), 2**63)
+# host locals given their value on entry and never changed: an open array's HIGH, an enclosing
+# procedure's array or record, a VAR parameter's list and index
+FIXED_ON_ENTRY = re.compile(r"h\d+|u\d+_\d+|[cx]\d+")
 
 
 def array_length(k: Any) -> int:
@@ -57,6 +69,8 @@ def is_atom(e: str) -> bool:
     if e[0] == "t" and e[1:].isdigit():
         return True
     if e[0] == "s" and e[1:].isdigit():
+        return True
+    if FIXED_ON_ENTRY.fullmatch(e):
         return True
     if e in ("None", "True", "False", "L", "G", "S"):
         return True
@@ -155,6 +169,10 @@ class Emitter:
         # bounds the name (an index check of v[i] passed: 0 <= i <= HIGH(v))
         self.flow_facts: dict[str, tuple[int, int]] = {}
         self.flow_highs: dict[str, frozenset[str]] = {}
+        # whole-number operations already computed into a temporary, whose operands have not changed
+        # since: "v0 + v1" -> ("t2", the part of the function it is in); a store forgets those it
+        # changes
+        self.flow_exprs: dict[str, tuple[str, int]] = {}
         self.constant_slots: dict[str, str] = {}  # host locals whose loads are a literal
         self.pending: Pending | None = None  # checks not yet written (checks.py)
         self.longest: int | None = None  # longest_array, once asked
@@ -225,7 +243,7 @@ class Emitter:
 
     def learn(self, name: str, bounds: tuple[int, int], highs: frozenset[str] = frozenset()) -> None:
         """A check on a host local has passed (or a value of known bounds was stored in it)."""
-        if HOST_LOCAL.fullmatch(name) is None:
+        if HOST_LOCAL.fullmatch(name) is None and TEMP.fullmatch(name) is None:
             return
         lo, hi = self.flow_facts.get(name, UNKNOWN)
         self.flow_facts[name] = (max(lo, bounds[0]), min(hi, bounds[1]))
@@ -235,6 +253,8 @@ class Emitter:
     def forget(self, name: str) -> None:
         self.flow_facts.pop(name, None)
         self.flow_highs.pop(name, None)
+        for expr in [e for e in self.flow_exprs if name in operands(e)]:
+            del self.flow_exprs[expr]
 
     def longest_array(self) -> int:
         """The most elements an array of the program can have: every array is a copy of a template

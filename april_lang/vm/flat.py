@@ -79,7 +79,8 @@ class FlatFlow(ControlOps):
     def block(self, start: int, end: int, region: tuple[int, int] | None) -> None:
         depth = self.entry_depth.get(start, 0)
         self.stack = [f"s{i}" for i in range(depth)]
-        self.flow_facts, self.flow_highs = {}, {}  # the flat translation carries nothing between blocks
+        # the flat translation carries nothing between blocks
+        self.flow_facts, self.flow_highs, self.flow_exprs = {}, {}, {}
         self.current = start
         self.region = region
         base = self.indent

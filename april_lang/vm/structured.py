@@ -51,7 +51,7 @@ class StructuredFlow(ControlOps, FlowBounds):
         self.counters = self.for_counters(flow)  # loop header -> (counter name, (lowest, highest))
         self.bounded: set[str] = set()  # counters of the loops being written: facts may be known
         # what the checks passed at the end of each block written tell (flow_facts, flow_highs)
-        self.exit_facts: dict[int, tuple[dict[str, tuple[int, int]], dict[str, frozenset[str]]]] = {}
+        self.exit_facts: dict[int, tuple[dict, dict, dict]] = {}
         self.edge_facts: dict[int, dict[str, tuple[int, int]]] = {}  # a branch's test, on its only way in
         self.stores = self.block_stores(flow)
         self.flow_preds = self.all_preds(flow)
@@ -132,7 +132,7 @@ class StructuredFlow(ControlOps, FlowBounds):
         if self.indent > MAX_INDENT:
             raise Unstructured("nested too deep for the host")
         self.stack = [f"s{i}" for i in range(self.entry_depth.get(x, 0))]
-        self.flow_facts, self.flow_highs = self.inherited(x)
+        self.flow_facts, self.flow_highs, self.flow_exprs = self.inherited(x)
         self.current = x
         self.exit: tuple[Any, ...] | None = None
         end = flow.end[x]
@@ -141,7 +141,7 @@ class StructuredFlow(ControlOps, FlowBounds):
             self.pos = self.code.positions[i]
             self.instr(i, op, a, b)
         self.settle()  # checks held back stay within their block
-        self.exit_facts[x] = (self.flow_facts, self.flow_highs)
+        self.exit_facts[x] = (self.flow_facts, self.flow_highs, self.flow_exprs)
         exit_, self.exit = self.exit, None
         if exit_ is None:
             if self.code.instrs[end - 1][0] in TERMINATORS:
