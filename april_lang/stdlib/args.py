@@ -10,14 +10,17 @@ arm, not a judgement of what is wise.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
-
-import numpy as np
 
 from april_lang.runtime.errors import RuntimeFault
+from april_lang.stdlib.lazy import LazyModule
 
+TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
 if TYPE_CHECKING:
+    import numpy as np
+
     from april_lang.stdlib.native import NativeContext
+else:
+    np = LazyModule("numpy")  # (by the first check of a frame: stdlib/lazy.py)
 
 MAX_SPEED = 1000.0  # mm/s: Speed (the PUMA 560's tool tops out near 1 m/s)
 MAX_TIME = 3600.0  # s: Delay, After

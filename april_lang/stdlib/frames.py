@@ -6,13 +6,16 @@ assignment (which copies the reference) has copy semantics.
 
 from __future__ import annotations
 
-from april_lang.runtime import frames as F
 from april_lang.stdlib import args as A
+from april_lang.stdlib.lazy import LazyModule
 from april_lang.stdlib.native import NativeContext, NativeModule
 
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
 if TYPE_CHECKING:
+    from april_lang.runtime import frames as F
     from april_lang.stdlib.native import Ref
+else:
+    F = LazyModule("april_lang.runtime.frames")  # (with numpy: by the first call, stdlib/lazy.py)
 
 INTERFACE = """
 DEFINITION MODULE Frames;

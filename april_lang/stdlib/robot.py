@@ -10,15 +10,23 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-
-from april_lang.runtime import values as V
 from april_lang.stdlib import args as A
+from april_lang.stdlib.lazy import LazyModule
 from april_lang.stdlib.native import ArgInfo, NativeContext, NativeModule
 
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
 if TYPE_CHECKING:
+    import numpy as np
+
+    from april_lang.runtime import values as V
     from april_lang.stdlib.native import Ref
+else:  # imported by the first procedure that uses them (not by a compile: stdlib/lazy.py)
+    np = LazyModule("numpy")
+    V = LazyModule("april_lang.runtime.values")
+
+# runtime/values.py's Sensor ordinals and Und, as literals (a test holds them to it)
+FORCE_SENSOR, PROX_SENSOR = 0, 1
+UND = math.nan
 
 INTERFACE = """
 DEFINITION MODULE Robot;
@@ -80,8 +88,8 @@ DEFINITION MODULE Robot;
 END Robot.
 """
 
-SENSOR_NAMES = {int(V.Sensor.ForceSensor): "ForceSensor", int(V.Sensor.ProxSensor): "ProxSensor"}
-SETPOINT_OF_SENSOR = {int(V.Sensor.ForceSensor): "FORCE", int(V.Sensor.ProxSensor): "DISTANCES"}
+SENSOR_NAMES = {FORCE_SENSOR: "ForceSensor", PROX_SENSOR: "ProxSensor"}
+SETPOINT_OF_SENSOR = {FORCE_SENSOR: "FORCE", PROX_SENSOR: "DISTANCES"}
 
 
 def robot(ctx: NativeContext):
@@ -280,9 +288,9 @@ MODULE = NativeModule(
         "WriteIR": lambda c, s: c.write(V.IR_SENSORS[s]),
     },
     constants={
-        "ForceSensor": (int(V.Sensor.ForceSensor), "SENSOR"),
-        "ProxSensor": (int(V.Sensor.ProxSensor), "SENSOR"),
-        "Und": (V.UND, "REAL"),
+        "ForceSensor": (FORCE_SENSOR, "SENSOR"),
+        "ProxSensor": (PROX_SENSOR, "SENSOR"),
+        "Und": (UND, "REAL"),
     },
     unions={"SETPOINT": ("FORCE", "DISTANCES")},
     checks={"CompMove": check_compmove},

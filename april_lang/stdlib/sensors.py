@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-from april_lang.runtime import values as V
 from april_lang.stdlib.native import NativeModule
 from april_lang.stdlib.robot import robot
+
+NO_ECHO = 1.0e6  # runtime/values.py's NO_ECHO, as a literal: a compile does not import the runtime
 
 INTERFACE = """
 DEFINITION MODULE Sensors;
@@ -31,5 +32,5 @@ MODULE = NativeModule(
         "Tare": lambda c: robot(c).tare(),
         "Surface": lambda c, name: robot(c).surface(name),
     },
-    constants={"NoEcho": (V.NO_ECHO, "REAL")},
+    constants={"NoEcho": (NO_ECHO, "REAL")},
 )
