@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import resource
 import shutil
 import statistics
 import subprocess
@@ -65,29 +66,34 @@ def environment(cache: str) -> dict[str, str]:
     return env
 
 
-def run_once(name: str, argv: list[str], stdin: str, env: dict[str, str]) -> float:
+def run_once(name: str, argv: list[str], stdin: str, env: dict[str, str]) -> tuple[float, float]:
+    """(wall time, CPU time of the process: user + system) of one run."""
     if name.endswith("-cold"):
         shutil.rmtree(env["APRIL_CACHE_DIR"], ignore_errors=True)  # (before the clock starts)
-    elif name.endswith("-warm") and not os.path.isdir(env["APRIL_CACHE_DIR"]):
-        raise SystemExit(f"{name}: no program cache to take the compile from")
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     start = time.perf_counter()
     done = subprocess.run(argv, input=stdin, capture_output=True, text=True, cwd=ROOT, env=env)
     elapsed = time.perf_counter() - start
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
     if done.returncode != 0:
         raise SystemExit(f"{' '.join(argv)} failed ({done.returncode}):\n{done.stderr}")
-    return elapsed
+    return elapsed, (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
 
 
-def measure(repeat: int, cache: str) -> dict[str, float]:
+def measure(repeat: int, cache: str) -> dict[str, tuple[float, float]]:
+    """name -> (median wall time, median CPU time)."""
     env = environment(cache)
     todo = commands()
     for name, (argv, stdin) in todo.items():
         run_once(name, argv, stdin, env)  # warm: bytecode written, files in the page cache
-    times: dict[str, list[float]] = {name: [] for name in todo}
+    times: dict[str, list[tuple[float, float]]] = {name: [] for name in todo}
     for _ in range(repeat):
         for name, (argv, stdin) in todo.items():
             times[name].append(run_once(name, argv, stdin, env))
-    return {name: statistics.median(ts) for name, ts in times.items()}
+    return {
+        name: (statistics.median(t[0] for t in ts), statistics.median(t[1] for t in ts))
+        for name, ts in times.items()
+    }
 
 
 def import_profile(cache: str, cold: bool, count: int = 12) -> list[tuple[int, int, str]]:
@@ -100,6 +106,13 @@ def import_profile(cache: str, cold: bool, count: int = 12) -> list[tuple[int, i
         shutil.rmtree(cache, ignore_errors=True)
     else:
         subprocess.run(argv, capture_output=True, cwd=ROOT, env=env)  # the entry of this very command
+    rows = imports(argv, env)
+    floor = {name for _, _, name in imports([sys.executable, "-X", "importtime", "-c", "pass"], env)}
+    rows = [row for row in rows if row[2] not in floor]  # what `python -c pass` imports too: site's
+    return sorted(rows, key=lambda row: -row[1])[:count]
+
+
+def imports(argv: list[str], env: dict[str, str]) -> list[tuple[int, int, str]]:
     done = subprocess.run(argv, capture_output=True, text=True, cwd=ROOT, env=env)
     rows = []
     for line in done.stderr.splitlines():
@@ -107,7 +120,7 @@ def import_profile(cache: str, cold: bool, count: int = 12) -> list[tuple[int, i
             continue
         own, total, name = (part.strip() for part in line[len("import time:") :].split("|"))
         rows.append((int(own), int(total), name))
-    return sorted(rows, key=lambda row: -row[1])[:count]
+    return rows
 
 
 def main() -> int:
@@ -124,12 +137,19 @@ def main() -> int:
 
 
 def report(args: argparse.Namespace, cache: str) -> None:
-    medians = measure(args.repeat, cache)
-    floor = medians["pass"]
+    measured = measure(args.repeat, cache)
+    medians = {name: wall for name, (wall, _) in measured.items()}
+    floor, cpu_floor = measured["pass"]
     print(f"median of {args.repeat} runs each, interleaved; python {sys.version.split()[0]}")
-    print(f"{'command':11} {'ms':>8} {'x pass':>8}")
-    for name, seconds in medians.items():
-        print(f"{name:11} {seconds * 1e3:8.1f} {seconds / floor:8.2f}")
+    print("wall: elapsed time (the bar); CPU: the process's user + system time (less sensitive to load)")
+    print(f"{'command':11} {'wall ms':>8} {'x pass':>8} {'CPU ms':>8} {'x pass':>8}")
+    for name, (wall, cpu) in measured.items():
+        print(f"{name:11} {wall * 1e3:8.1f} {wall / floor:8.2f} {cpu * 1e3:8.1f} {cpu / cpu_floor:8.2f}")
+    if not os.path.isdir(cache) or not os.listdir(cache):
+        print("note: no cache entry was written (an april without the program cache, or APRIL_NO_CACHE):")
+        print("hello-warm compiled the program as hello-cold did")
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"load average at the end: {load:.1f} on {os.cpu_count()} CPUs")
     for hello in ("hello-cold", "hello-warm"):
         worst = max(medians[hello], medians["repl"]) / floor
         verdict = "ok" if worst <= BAR else "over"
