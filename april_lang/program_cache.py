@@ -1,26 +1,27 @@
-"""The compiled-program cache of `april run` (docs/cli.md, "The program cache").
+"""The compiled-program cache of `april run` (docs/contract.md, "The program cache").
 
 A run that compiles a program (parse, check, compile, translate into host code) stores what the VM
 needs of the result, and a later run of the same program takes it from there without importing the
 front end or the translator, as CPython's __pycache__ spares it compiling a module again.
 
-An entry is one file, marshal's format, holding
+An entry is one file: a first line naming the cache's format and the interpreter (marshal's code
+objects are the interpreter's own: another one reads no further), then, in marshal's format,
 
-  - what it was made from, compared in full before the entry is used: the format, the interpreter's
-    version, a fingerprint of april_lang's own files (each one's path, size and modification time:
-    a change to the language or its library's interfaces), the program's file name as given, the
-    folders searched for user modules, whether --max-instructions was given (the translation differs),
-    the program's text, every search the checker made for a module's files and what it found (a
-    file put where an earlier folder would find it changes a search), and the text of every module
-    file it read;
+  - what it was made from, compared in full before the entry is used: a fingerprint of april_lang's
+    own files (each one's path, size and modification time: a change to the language or its
+    library's interfaces), the program's file name as given, the folders searched for user modules,
+    whether --max-instructions was given (the translation differs), the program's text, every
+    search the checker made for a module's files and what it found (a file put where an earlier
+    folder would find it changes a search), and the text of every module file it read;
   - what it made: the warnings as printed, the program's constants, natives (by module and name),
     globals and code names, and each code's host code objects with the source position of each line.
 
 Only programs that compile are stored; a compile error is found again at every run. A folder that
 cannot be made or written is skipped without a word, as is an entry that cannot be read, and
-APRIL_NO_CACHE=1 turns the cache off. The folder is $APRIL_CACHE_DIR, else $XDG_CACHE_HOME/april,
-else ~/.cache/april; an entry per program file (and per use of --max-instructions), replaced when
-the program changes.
+APRIL_NO_CACHE=1 turns the cache off. An entry is code that runs: only one owned by the user is
+taken, and the folder is made for the user alone. The folder is $APRIL_CACHE_DIR, else
+$XDG_CACHE_HOME/april, else ~/.cache/april; an entry per program file (and per use of
+--max-instructions), replaced when the program changes.
 """
 
 from __future__ import annotations
@@ -86,8 +87,14 @@ def package_fingerprint() -> list[tuple[str, int, int]]:
     return found
 
 
+def header() -> bytes:
+    """An entry's first line: marshal's format of code objects is the interpreter's own, so no byte
+    after it is read by another interpreter (or another version of the cache)."""
+    return f"april program cache {FORMAT} {sys.implementation.cache_tag} {sys.version!r}\n".encode()
+
+
 def made_from(filename: str, folders: list[str], budget: bool, source: str) -> tuple[Any, ...]:
-    return (FORMAT, sys.version, filename, folders, budget, source)
+    return (filename, folders, budget, source)
 
 
 # ---------------------------------------------------------------- storing
@@ -112,13 +119,13 @@ def store(
         [parts_data(machine.parts[i]) for i in range(len(prog.codes))],
     )
     try:
-        data = marshal.dumps(entry)
+        data = header() + marshal.dumps(entry)
     except ValueError:  # a constant marshal cannot write (none of APRIL's values so far)
         return
     path = entry_path(where, filename, budget)
     partial = f"{path}.{os.getpid()}"
     try:
-        os.makedirs(where, exist_ok=True)
+        os.makedirs(where, mode=0o700, exist_ok=True)  # the user's own: an entry is code that runs
         with open(partial, "wb") as f:
             f.write(data)
         os.replace(partial, path)  # whole or not at all, for a run reading it at the same time
@@ -174,7 +181,13 @@ def load(filename: str, source: str, loader: ModuleLoader, budget: bool) -> Cach
         return None
     try:
         with open(entry_path(where, filename, budget), "rb") as f:
-            entry = marshal.loads(f.read())
+            if not owned(f.fileno()):
+                return None
+            data = f.read()
+        first = header()
+        if not data.startswith(first):
+            return None
+        entry = marshal.loads(memoryview(data)[len(first) :])
         origin, fingerprint, lookups, files, warnings, program, codes = entry
     except (OSError, ValueError, EOFError, TypeError):
         return None
@@ -186,6 +199,13 @@ def load(filename: str, source: str, loader: ModuleLoader, budget: bool) -> Cach
     prog = make_program(filename, source, sources, program)
     compiled = {i: make_parts(prog, i, parts) for i, parts in enumerate(codes)}
     return Cached(prog, compiled, warnings)
+
+
+def owned(fd: int) -> bool:
+    """An entry holds code that the run executes: only one the user wrote is taken (as for a
+    folder that others can write into)."""
+    getuid = getattr(os, "getuid", None)
+    return getuid is None or os.fstat(fd).st_uid == getuid()
 
 
 def same_files(loader: ModuleLoader, lookups: list[tuple[str, str, str, str | None]], files: Any) -> bool:

@@ -216,6 +216,31 @@ def test_a_damaged_entry_is_compiled_again(cache: Path, tmp_path: Path) -> None:
     assert run(str(program)) == first
 
 
+def test_an_entry_of_another_interpreter_is_not_read(cache: Path, tmp_path: Path) -> None:
+    """Code objects are the interpreter's own: an entry whose first line names another is skipped
+    before a byte of its code is read."""
+    program = write_program(tmp_path)
+    first = run(str(program))
+    [entry] = entries(cache)
+    data = entry.read_bytes()
+    line = data.index(b"\n")
+    entry.write_bytes(data[:line].replace(b"3.", b"9.") + data[line:])  # the version it names
+    made = entry.stat().st_mtime_ns
+    assert run(str(program)) == first
+    assert entry.stat().st_mtime_ns != made  # compiled and stored again, with its own first line
+    assert entry.read_bytes().startswith(data[: line + 1])
+
+
+@pytest.mark.skipif(not hasattr(os, "getuid") or os.getuid() != 0, reason="needs root to give a file away")
+def test_an_entry_another_user_wrote_is_not_taken(cache: Path, tmp_path: Path) -> None:
+    program = write_program(tmp_path)
+    first = run(str(program))
+    [entry] = entries(cache)
+    os.chown(entry, 65534, 65534)
+    assert run(str(program)) == first
+    assert entry.stat().st_uid == 0  # compiled and stored again, the user's own
+
+
 def test_a_changed_april_lang_file_is_seen(
     cache: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
