@@ -36,6 +36,7 @@ from april_lang.runtime.approach import ApproachPlanner
 from april_lang.runtime.errors import RuntimeFault, SafetyStop
 from april_lang.runtime.force_loop import ForceLoop
 from april_lang.runtime.trace import RunInfo, Trace, controlled_components
+from april_lang.runtime.trace_rows import PeriodRow
 from april_lang.runtime.values import (
     AXES,
     IR_SENSORS,
@@ -150,6 +151,7 @@ class Robot:
         if drawn and not trace_path:  # drawn from a trace, kept beside them
             self._plot_temp = trace_path = outfile.temporary_for(drawn, ".csv")
         self.trace = Trace(trace_path) if trace_path else None
+        self._period_row: PeriodRow | None = None  # how the trace makes CompMove's rows (write_period_row)
         self.steps = 0
         self.source_line = 0  # the caller sets the APRIL source line of each library call
         self.arm = backend.arm_model()  # the kinematics the arm obeys: motions are planned with it
@@ -274,13 +276,13 @@ class Robot:
         us: float | None,
     ) -> None:
         """The trace row of a period whose motion read the backend itself (CompMove's loop),
-        from those readings: the same cells, computed as begin_period's row computes them."""
+        kept as those readings: the trace makes its cells of them as write_row makes a row's
+        (PeriodRow, made again when the motion, the tare or the tool changed)."""
         assert self.trace is not None
-        flange = flange_m.copy()
-        flange[:3, 3] /= frames.MM
-        wrench = self.motion.cms @ self.force_reader.compensated(raw, flange_m)
-        pose = frames.decompose(flange @ self.motion.frame)
-        self.trace.row(self.backend.time(), pose, wrench, ir, us, name, self.source_line, "", np.degrees(q))
+        maker = self._period_row
+        if maker is None or not maker.made_for(self.motion, self.force_reader):
+            maker = self._period_row = PeriodRow(self.motion, self.force_reader)
+        self.trace.period_row(self.backend.time(), flange_m, raw, q, ir, us, name, self.source_line, maker)
 
     def wrench_to(self, frame_in_flange: np.ndarray) -> np.ndarray:
         """cMs: the 6×6 taking a sensor-frame wrench to a frame fixed to the flange (mm)."""

@@ -13,23 +13,35 @@ acts on through its compliant axes, space-separated ("fz", "d_RF d_LF"; empty ou
 CompMove), so that a plot can tell a controlled axis from a setpoint that is only written
 down; stop: on the row a safety stop ended a motion in, its message (commas made ';').
 
-Rows are kept as their numbers and formatted in batches of ROWS_PER_WRITE, one format
-operation and one write per batch (at 1 ms a row a period is 1,000 rows a second of the
-run); ``flush`` writes what is kept, and the runtime calls it on every stop; ``close``
-flushes and closes, errors included, so the file is complete up to the stop. ``copy_to``
-starts writing the following rows to a second file as well (the REPL's ``:trace FILE``).
+Rows are kept as their numbers (trace_rows.py: a CompMove's period row as the readings it is
+made of) and written ROWS_PER_WRITE at a time, one format operation and one write per batch
+(at 1 ms a row a period is 1,000 rows a second of the run). After HANDOVER_ROWS rows the
+writing goes to a writer process of its own (trace_writer.py), which makes the rows' numbers
+and text on the machine's other core. ``flush`` writes what is kept, and the runtime calls it
+on every stop; ``close`` flushes and closes, errors included, so the file is complete up to
+the stop. ``copy_to`` starts writing the following rows to a second file as well (the REPL's
+``:trace FILE``).
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, TextIO
+from typing import Any
 
 import numpy as np
 
 from april_lang.runtime import outfile
-from april_lang.runtime.values import IR_SENSORS, NO_ECHO, Distances, Force
+from april_lang.runtime.trace_rows import (
+    DISTANCE_SETPOINTS,
+    FORCE_SETPOINTS,
+    Cells,
+    PeriodRow,
+    RowBlock,
+    setpoint_cells,
+)
+from april_lang.runtime.trace_writer import FileWriter, WriterProcess
+from april_lang.runtime.values import IR_SENSORS, Distances, Force
 
 
 @dataclass
@@ -45,9 +57,6 @@ class RunInfo:
     tool_tip: np.ndarray = field(default_factory=lambda: np.eye(4))  # the held tool's tip on the flange, m
 
 
-FORCE_SETPOINTS = ["fx_d", "fy_d", "fz_d", "mx_d", "my_d", "mz_d"]
-DISTANCE_SETPOINTS = [f"d_{s}_d" for s in IR_SENSORS]
-
 COLUMNS = (
     ["t", "x", "y", "z", "rx", "ry", "rz", "fx", "fy", "fz", "mx", "my", "mz"]
     + [f"d_{s}" for s in IR_SENSORS]
@@ -57,32 +66,9 @@ COLUMNS = (
     + DISTANCE_SETPOINTS
     + ["controlled", "stop"]
 )
-
-
-# One row: t, the pose, the wrench; the IR cells (one string), us, motion, line, status; q1..q6;
-# the setpoint and controlled cells (one string), stop
-_ROW = "%.4f," + "%.3f," * 6 + "%.3f,%.3f,%.3f,%.4f,%.4f,%.4f," + "%s," * 5 + "%.3f," * 6 + "%s,%s\n"
-_STATUS, _STOP = 17, 25  # where the status and the stop go among a row's values
+HEADER = ",".join(COLUMNS) + "\n"
 ROWS_PER_WRITE = 256
-
-
-def _distance(d: float) -> str:
-    return "" if d >= NO_ECHO else f"{d:.3f}"
-
-
-def _setpoint_cells(setpoint: Any, controlled: np.ndarray | None) -> str:
-    """The twelve setpoint cells (a FORCE fills the first six, DISTANCES the last six) and
-    the controlled cell."""
-    force = distances = [math.nan] * 6
-    names: list[str] = []
-    if isinstance(setpoint, Force):
-        force, names = list(setpoint.values), FORCE_SETPOINTS
-    elif isinstance(setpoint, Distances):
-        distances, names = list(setpoint.values), DISTANCE_SETPOINTS
-    cells = ",".join("" if math.isnan(v) else f"{v:.3f}" for v in force + distances)
-    mask = controlled if controlled is not None else np.zeros(6, bool)
-    chosen = " ".join(name[:-2] for name, on in zip(names, mask.tolist(), strict=False) if on)
-    return f"{cells},{chosen}"
+HANDOVER_ROWS = 2 * ROWS_PER_WRITE  # rows written in this process before the writer process takes over
 
 
 def controlled_components(matrix: np.ndarray, compliant: np.ndarray, setpoint: np.ndarray) -> np.ndarray:
@@ -95,23 +81,25 @@ def controlled_components(matrix: np.ndarray, compliant: np.ndarray, setpoint: n
 class Trace:
     """The rows go to a temporary file beside the target (outfile.py), renamed onto it by close:
     ``path`` is the file being written until then, the target after. A write that fails (a
-    full disk) stops the writing; close then raises it, and the target is left untouched."""
+    full disk) stops the writing; close then raises it, and the target is left untouched.
+    writer_process=False keeps the writing in this process."""
 
-    def __init__(self, path: str):
+    def __init__(self, path: str, writer_process: bool = True):
         self.target = path
         self.path = outfile.temporary_for(path)
         self.error: OSError | None = None
-        self.file: TextIO | None = open(self.path, "w", encoding="utf-8", newline="")
-        self.file.write(",".join(COLUMNS) + "\n")
-        self.copy: TextIO | None = None  # a second file the rows also go to (copy_to)
-        self.pending: list | None = None  # the last row's values, whose status and stop may still be set
-        self.batch: list = []  # the values of the rows before it, not yet written ...
-        self.batched = 0  # ... so many rows
+        self.writer: FileWriter | WriterProcess | None = FileWriter(self.path)
+        self.writer.write(HEADER)
+        self.hand_over_at: float = HANDOVER_ROWS if writer_process else math.inf
+        self.first = 0  # the number of the first row kept (rows are numbered from the run's first)
+        # the rows kept: a batch and the last row, whose status and stop may still be set; a row
+        # is kept once its cells are in block.cells (the last step: a Ctrl-C may come at any point)
+        self.block = RowBlock(ROWS_PER_WRITE + 1)
         self.setpoint: Force | Distances | None = None  # the runtime sets it while a CompMove runs
         self.controlled: np.ndarray | None = None  # and this (controlled_components), 6 booleans
-        self._setpoint_of_cells: Force | Distances | None = None  # the setpoint _setpoint_cells shows
+        self._setpoint_of_cells: Force | Distances | None = None  # the setpoint _cells shows
         self._controlled_of_cells: np.ndarray | None = None  # and the controlled mask
-        self._setpoint_cells = _setpoint_cells(None, None)
+        self._cells = Cells(None, "", 0, "", setpoint_cells(None, None), "", False, False)  # the last row's
 
     def row(
         self,
@@ -125,99 +113,157 @@ class Trace:
         status: str,
         q_deg: np.ndarray,
     ) -> None:
-        if self.file is None:
+        """A row whose numbers are made: the pose (mm, deg), the wrench, the joints (deg)."""
+        if self.writer is None:
             return
-        ir_cells = ",".join(_distance(d) for d in ir.tolist()) if ir is not None else ",,,,,"
-        us_cell = "" if us is None else _distance(us)
-        self._keep_pending()
-        if self.setpoint is not self._setpoint_of_cells or self.controlled is not self._controlled_of_cells:
-            # constant during a motion: made once
-            self._setpoint_of_cells, self._controlled_of_cells = self.setpoint, self.controlled
-            self._setpoint_cells = _setpoint_cells(self.setpoint, self.controlled)
-        self.pending = [
-            t, *pose, *wrench.tolist(), ir_cells, us_cell, motion, line, status, *q_deg.tolist(),
-            self._setpoint_cells, "",
-        ]  # fmt: skip
+        i = self._room()
+        block = self.block
+        block.t[i] = t
+        made = block.made[i]
+        made[:6], made[6:12], made[12:] = pose, wrench, q_deg
+        self._put_cells(i, None, motion, line, status, ir, us)
+
+    def period_row(
+        self,
+        t: float,
+        flange_m: np.ndarray,
+        raw: np.ndarray,
+        q: np.ndarray,
+        ir: np.ndarray | None,
+        us: float | None,
+        motion: str,
+        line: int,
+        maker: PeriodRow,
+    ) -> None:
+        """A CompMove's period row, kept as its readings (the flange in m, the raw reading, the
+        joints in rad): maker makes its numbers where it is written."""
+        if self.writer is None:
+            return
+        i = self._room()
+        block = self.block
+        block.t[i], block.flange[i], block.raw[i], block.q[i] = t, flange_m, raw, q
+        c = self._cells
+        if c.maker is maker and c.line == line and c.motion == motion and ir is None is us:
+            same = not (c.has_ir or c.has_us) and self.setpoint is self._setpoint_of_cells
+            if same and self.controlled is self._controlled_of_cells:
+                block.cells.append(c)  # a period like the one before: nearly every one
+                return
+        self._put_cells(i, maker, motion, line, "", ir, us)
+
+    def _room(self) -> int:
+        """The index of the next row: a full block's batch written first."""
+        i = len(self.block.cells)
+        if i > ROWS_PER_WRITE:
+            self._write(ROWS_PER_WRITE)
+            i = len(self.block.cells)
+        return i
+
+    def _put_cells(
+        self, i: int, maker: PeriodRow | None, motion: str, line: int, status: str, ir: Any, us: float | None
+    ) -> None:
+        if ir is not None:
+            self.block.ir[i] = ir
+        if us is not None:
+            self.block.us[i] = us
+        c = self._cells
+        moved_on = (
+            self.setpoint is not self._setpoint_of_cells or self.controlled is not self._controlled_of_cells
+        )
+        if (
+            moved_on
+            or c.maker is not maker
+            or c.line != line
+            or c.motion != motion
+            or c.status != status
+            or c.has_ir != (ir is not None)
+            or c.has_us != (us is not None)
+        ):  # the same for the rows of a motion: one Cells for them all
+            setpoint = c.setpoint
+            if moved_on:  # constant during a motion: made once
+                self._setpoint_of_cells, self._controlled_of_cells = self.setpoint, self.controlled
+                setpoint = setpoint_cells(self.setpoint, self.controlled)
+            c = self._cells = Cells(maker, motion, line, status, setpoint, "", ir is not None, us is not None)
+        self.block.cells.append(c)
 
     def mark_status(self, status: str) -> None:
         """Set the status cell of the last row written (the period a motion ended in)."""
-        if self.pending is not None:
-            self.pending[_STATUS] = status
+        cells = self.block.cells
+        if cells:
+            cells[-1] = cells[-1]._replace(status=status)
 
     def mark_stop(self, message: str) -> None:
         """Set the stop cell of the last row written: the safety stop's message."""
-        if self.pending is not None:
-            self.pending[_STOP] = message.replace(",", ";").replace("\n", " ")
+        cells = self.block.cells
+        if cells:
+            cells[-1] = cells[-1]._replace(stop=message.replace(",", ";").replace("\n", " "))
 
-    def _keep_pending(self) -> None:
-        """The last row joins the batch (its cells are final now); a full batch is written."""
-        if self.pending is not None:
-            self.batch += self.pending
-            self.batched += 1
-            self.pending = None
-            if self.batched >= ROWS_PER_WRITE:
-                self._write_batch()
-
-    def _write_batch(self) -> None:
-        if self.batched and self.file is not None:
-            text = (_ROW * self.batched) % tuple(self.batch)
-            try:
-                self.file.write(text)
-            except OSError as e:
-                self.failed(e)
-            if self.copy is not None:
-                self.copy.write(text)
-        self.batch, self.batched = [], 0
+    def _write(self, count: int) -> None:
+        """Write the first count rows kept; the rest (the last row, if any) moves to the front.
+        A Ctrl-C may come at any point (its handler raises): until the rows are taken off, in
+        one step, a batch sent may be sent again, which the writer writes once (FileWriter)."""
+        block = self.block
+        kept = len(block.cells)
+        if count and self.writer is not None:
+            self.writer.rows(self.first, block.batch(0, count))
+        if kept > count:
+            for a in (block.t, block.made, block.flange, block.raw, block.q, block.ir, block.us):
+                a[: kept - count] = a[count:kept]
+        # one step for a signal's handler: no call between the two stores
+        self.first, block.cells = self.first + count, block.cells[count:]
+        if self.first >= self.hand_over_at:
+            self._hand_over()
 
     def _write_pending(self) -> None:
         """Write every row kept, the last one too (its cells cannot be set any more)."""
-        self._keep_pending()
-        self._write_batch()
+        self._write(len(self.block.cells))
 
-    def failed(self, e: OSError) -> None:
-        """A write failed: keep the error for close, write no more."""
-        self.error = self.error or e
-        if self.file is not None:
-            try:
-                self.file.close()
-            except OSError:
-                pass
-            self.file = None
+    def _hand_over(self) -> None:
+        """The writer process takes the writing over, appending to the files as they are (when
+        it cannot be started, or the writing failed, this process goes on). This one's files
+        are closed once the rows go there: a Ctrl-C before that leaves the writing here."""
+        self.hand_over_at = math.inf
+        local = self.writer
+        if not isinstance(local, FileWriter) or local.error is not None:
+            return
+        local.flush()
+        if local.error is not None:
+            return
+        try:
+            process = WriterProcess(self.path, local.copy_path, self.first)
+        except OSError:
+            return
+        self.writer = process
+        local.close()
 
     def copy_to(self, path: str) -> None:
         """Write the rows from now on to path as well, after its own header row (OSError if it
         cannot be opened)."""
-        copy = open(path, "w", encoding="utf-8", newline="")
-        self.stop_copy()
-        copy.write(",".join(COLUMNS) + "\n")
-        self.copy = copy
+        self._write_pending()
+        if self.writer is not None:
+            self.writer.copy_to(path, HEADER)
 
     def stop_copy(self) -> None:
         self._write_pending()
-        if self.copy is not None:
-            self.copy.close()
-            self.copy = None
+        if self.writer is not None:
+            self.writer.stop_copy()
 
     def flush(self) -> None:
         self._write_pending()
-        if self.file is not None:
-            try:
-                self.file.flush()
-            except OSError as e:
-                self.failed(e)
-        if self.copy is not None:
-            self.copy.flush()
+        if self.writer is not None:
+            self.writer.flush()
 
     def close(self) -> None:
         """Write the last row, close, and put the trace in its target's place (OSError when a
         write failed: the target is then left as it was). Safe to call twice."""
-        if self.file is not None:
-            self.stop_copy()
+        copy_error: OSError | None = None
+        if self.writer is not None:
+            self._write_pending()
+            writer, self.writer = self.writer, None
             try:
-                self.file.close()
-            except OSError as e:
-                self.error = self.error or e
-            self.file = None
+                writer.close()
+            except OSError as e:  # the copy's: after the trace is put in place
+                copy_error = e
+            self.error = self.error or writer.error
             if self.error is None:
                 try:
                     outfile.publish(self.path, self.target)
@@ -230,3 +276,5 @@ class Trace:
             error, self.error = self.error, None
             self.path = self.target
             raise OSError(error.errno, f"cannot write the trace {self.target}: {error.strerror}")
+        if copy_error is not None:
+            raise copy_error
