@@ -92,9 +92,12 @@ class Cell:
 
 def _make_bodies(client: int, cell: Cell) -> None:
     """One static pybullet body per material (the floor, of none, too), each a compound of
-    its boxes: every body costs pybullet's step about 0.25 µs a tick, whether or not anything
-    touches it (a box each made stepping a quarter slower), and the rays see a material per
-    body all the same."""
+    its boxes, the rays seeing a material per body. Each is a rigid body of its own (pybullet's
+    maximal coordinates), not a multibody without links: a static rigid body is left out of
+    the dynamics of every step, where a multibody costs the step about 0.25 µs a tick whether
+    or not anything touches it (nothing does: the arm collides with nothing, the contact being
+    sim/contact.py's). The rays, the broad phase and the pictures see the same shapes at the
+    same places."""
     for name in dict.fromkeys(cell.box_materials):  # in order of first appearance
         boxes = [b for b, m in zip(cell.boxes, cell.box_materials, strict=True) if m == name]
         half = [b.half_extents.tolist() for b in boxes]
@@ -117,7 +120,11 @@ def _make_bodies(client: int, cell: Cell) -> None:
             physicsClientId=client,
         )
         body = pb.createMultiBody(
-            baseMass=0.0, baseCollisionShapeIndex=col, baseVisualShapeIndex=vis, physicsClientId=client
+            baseMass=0.0,
+            baseCollisionShapeIndex=col,
+            baseVisualShapeIndex=vis,
+            useMaximalCoordinates=True,
+            physicsClientId=client,
         )
         if name is not None:
             cell.materials[(body, -1)] = name

@@ -309,7 +309,8 @@ class SimCell:
         mass = self._tool.mass - P.GRIPPER_LOAD_MASS
         pb.changeDynamics(self.arm, self.tool_link, mass=max(mass, 1e-4), physicsClientId=self.client)
         self._contact.set_spheres(_tool_spheres(self.workcell.tools[name]))
-        self._make_tool_visual(self.workcell.tools[name])
+        if self._gui or self._tool_visual >= 0:  # headless, the picture is made by the first snapshot
+            self._make_tool_visual(self.workcell.tools[name])
         return self._tool
 
     def equipped(self) -> ToolInfo:
@@ -456,6 +457,8 @@ class SimCell:
         """A picture of the cell, rendered headless by pybullet's TinyRenderer, as PNG."""
         from sim.snapshot import render_png
 
+        if self._tool_visual < 0:  # (a body in the world costs every step: only made when drawn)
+            self._make_tool_visual(self.workcell.tools[self._tool.name])
         self._place_tool_visual()
         return render_png(self.client, Path(path), width, height)
 

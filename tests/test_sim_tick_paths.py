@@ -75,3 +75,31 @@ def test_the_sensor_read_is_its_numpy_form_clipped_or_not():
         assert np.array_equal(got, want) and np.array_equal(fast.last_counts, counts)
         clipped += bool(np.any(np.abs(plain._k_per_count @ counts) > RATED))
     assert 100 < clipped < 2900  # both paths were taken
+
+
+def test_the_cells_rigid_bodies_meet_rays_as_multibodies_did(monkeypatch):
+    """The cell's static bodies are rigid bodies (pybullet's maximal coordinates: no dynamics
+    in the step); rays and the broad phase see them as the multibodies they were, bit for bit."""
+    import pybullet as pb
+
+    from sim.cell import build_cell
+
+    rigid, multi, real = pb.connect(pb.DIRECT), pb.connect(pb.DIRECT), pb.createMultiBody
+    try:
+        build_cell(rigid)
+        monkeypatch.setattr(pb, "createMultiBody", lambda *a, useMaximalCoordinates=False, **k: real(*a, **k))
+        build_cell(multi)
+        rng = np.random.default_rng(2)
+        starts = rng.uniform([-0.2, -1.0, 0.0], [1.2, 1.0, 1.2], (1000, 3))
+        ends = (starts + rng.normal(0.0, 0.5, (1000, 3))).tolist()
+        hits = [
+            pb.rayTestBatch(starts.tolist(), ends, numThreads=1, physicsClientId=c) for c in (rigid, multi)
+        ]
+        assert hits[0] == hits[1]
+        assert sum(hit[0] >= 0 for hit in hits[0]) > 100  # many met a box
+        low, high = [0.3, -0.4, 0.3], [0.9, 0.4, 0.6]
+        near = [pb.getOverlappingObjects(low, high, physicsClientId=c) for c in (rigid, multi)]
+        assert near[0] == near[1] and len(near[0]) > 1
+    finally:
+        pb.disconnect(rigid)
+        pb.disconnect(multi)
