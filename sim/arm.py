@@ -11,6 +11,8 @@ again only every ALTER_REFRESH ticks or after ALTER_DRIFT of set-point motion (s
 
 from __future__ import annotations
 
+from operator import mul
+
 import numpy as np
 import pybullet as pb
 
@@ -161,8 +163,8 @@ class JointServo:
             self._alter_age, self._alter_drift, self._alter_velocity = 0, 0.0, None
         self._alter_age += 1
         if self._alter_velocity is None:
-            qd = (self._alter @ twist).tolist()
-            worst = max([abs(v) * k for v, k in zip(qd, _INV_VELOCITY_LIMITS, strict=True)])
+            qd = self._alter.dot(twist).tolist()  # (numpy's dot: matmul's BLAS call, less of its wrapping)
+            worst = max(map(mul, map(abs, qd), _INV_VELOCITY_LIMITS))  # |q̇ᵢ|·(1/limitᵢ)
             if worst > 1.0:  # scale_to_limits
                 qd = [v / worst for v in qd]
             tick = self.tick

@@ -103,3 +103,13 @@ def test_the_cells_rigid_bodies_meet_rays_as_multibodies_did(monkeypatch):
     finally:
         pb.disconnect(rigid)
         pb.disconnect(multi)
+
+
+def test_numpys_dot_is_its_matmul_on_the_ticks_shapes():
+    """The servo's J⁺·twist and the sensor's two products use ndarray.dot (the same BLAS call
+    as @, with less of numpy's wrapping around it): the same floats."""
+    rng = np.random.default_rng(8)
+    for _ in range(3000):
+        a = rng.normal(0.0, 10.0 ** rng.integers(-6, 4), (6, 6))
+        x = rng.normal(0.0, 10.0 ** rng.integers(-6, 4), 6)
+        assert np.array_equal(a.dot(x), a @ x)

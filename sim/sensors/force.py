@@ -167,7 +167,7 @@ class ForceTorqueSensor:
 
     def read(self, true_wrench: np.ndarray) -> np.ndarray:
         """One sample: the reading (6,) for the wrench acting now."""
-        counts = self._counts_per_newton @ true_wrench
+        counts = self._counts_per_newton.dot(true_wrench)  # (dot: matmul's BLAS call, less wrapping)
         counts += self._noise_row()  # signal + noise: the same sum as noise + signal
         self._next_noise += 1
         np.rint(counts, out=counts)
@@ -177,7 +177,7 @@ class ForceTorqueSensor:
         if self.saturated:
             counts = np.clip(counts, ADC_MIN, ADC_MAX)
         self._counts = counts
-        reading = self._k_per_count @ counts
+        reading = self._k_per_count.dot(counts)
         if most <= self._unclipped and least >= -self._unclipped:  # nearly always: nothing to clip
             return reading
         return np.minimum(np.maximum(reading, -RATED), RATED)  # np.clip, cheaper
