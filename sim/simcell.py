@@ -159,7 +159,7 @@ class SimCell:
         self._spins = [_STILL] * (ACCEL_WINDOW + 1)
         self._tool_visual = -1
         self._ticks = 0
-        self._flange, self._flange_tick = np.eye(4), -1
+        self._flange, self._flange_tick = np.eye(4).tolist(), -1
         self.equip(HELD_TOOL)
 
     # ---------------------------------------------------------- time
@@ -212,25 +212,26 @@ class SimCell:
             self._rotation, self._rotation_tick = pb.getMatrixFromQuaternion(self._state[5]), self._ticks
         return self._rotation
 
-    def _flange_now(self) -> np.ndarray:
-        """The flange's frame (world) this tick, once per tick, however many sensors ask:
-        the tool link's frame (fetched after every step) moved FINGER_TIP back along its +Z,
-        the two links being rigidly joined with the same axes. (Asking pybullet for the
-        flange link's state costs twice as much, on every control period; the two agree to
-        5e-8 m.)"""
+    def _flange_rows(self) -> list:
+        """The flange's frame (world) this tick by rows, once per tick, however many ask: the
+        tool link's frame (fetched after every step) moved FINGER_TIP back along its +Z, the
+        two links being rigidly joined with the same axes. (Asking pybullet for the flange
+        link's state costs twice as much, on every control period; the two agree to 5e-8 m.)"""
         if self._flange_tick != self._ticks:
             r0, r1, r2, r3, r4, r5, r6, r7, r8 = self._tick_rotation()
             (x, y, z), back = self._state[4], _TOOL_Z
-            self._flange = np.array(
-                [
-                    [r0, r1, r2, x - back * r2],
-                    [r3, r4, r5, y - back * r5],
-                    [r6, r7, r8, z - back * r8],
-                    _BOTTOM_ROW,
-                ]
-            )
+            self._flange = [
+                [r0, r1, r2, x - back * r2],
+                [r3, r4, r5, y - back * r5],
+                [r6, r7, r8, z - back * r8],
+                _BOTTOM_ROW,
+            ]
             self._flange_tick = self._ticks
         return self._flange
+
+    def _flange_now(self) -> np.ndarray:
+        """The flange's frame (world) this tick, 4×4 (made from the rows: each caller has its own)."""
+        return np.array(self._flange_rows())
 
     # ---------------------------------------------------------- arm state
     def joint_positions(self) -> np.ndarray:
@@ -245,7 +246,7 @@ class SimCell:
         return P.VELOCITY_LIMIT.copy()
 
     def flange_pose(self) -> np.ndarray:
-        return self._flange_now().copy()
+        return self._flange_now()
 
     def arm_model(self) -> ArmModel:
         return P.MODEL
