@@ -113,3 +113,33 @@ def test_numpys_dot_is_its_matmul_on_the_ticks_shapes():
         a = rng.normal(0.0, 10.0 ** rng.integers(-6, 4), (6, 6))
         x = rng.normal(0.0, 10.0 ** rng.integers(-6, 4), 6)
         assert np.array_equal(a.dot(x), a @ x)
+
+
+def test_a_teleport_into_a_touch_touches_on_the_first_tick(cell):
+    """The broad phase is made again by the tool's travel, not by a count of ticks: a tool
+    put at once into the table (reset_joints, 0.4 m from where it was) feels it on the next
+    tick, as testing every sphere against every box does."""
+    import pybullet as pb
+
+    from sim.cell import TABLE_TOP, WORK_POSE_DEG
+    from sim.contact import sphere_depths
+    from sim.puma560 import MODEL
+
+    down = np.array([[-1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, -1.0]])
+    for _ in range(3):  # the broad phase made at READY, and counted on a few ticks
+        cell.reset_joints(P.QR)
+        cell.step(cell.tick)
+        t = np.eye(4)
+        t[:3, :3] = down
+        t[:3, 3] = np.array([0.70, -0.15, TABLE_TOP - 0.002]) - down @ cell.equipped().tip[:3, 3]
+        cell.reset_joints(MODEL.solve(t, np.radians(WORK_POSE_DEG)).q)
+        state = cell._state
+        r = np.array(pb.getMatrixFromQuaternion(state[5])).reshape(3, 3)
+        spheres = cell._contact.spheres
+        want = sphere_depths(
+            np.array(state[4]) + spheres.centers @ r.T, spheres.radii, cell._contact.obstacles
+        )
+        cell.step(cell.tick)
+        assert want and cell.contact() is not None and cell.contact().points == len(want)
+    cell.hold()
+    cell.reset_joints(P.QR)
