@@ -14,6 +14,7 @@ collision group is 0, which also makes them invisible to the sensors' rays).
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -159,7 +160,8 @@ class SimCell:
         self._spins = [_STILL] * (ACCEL_WINDOW + 1)
         self._tool_visual = -1
         self._ticks = 0
-        self._flange, self._flange_tick = np.eye(4).tolist(), -1
+        self._flange: list[Sequence[float]] = [_BOTTOM_ROW] * 4  # the flange's frame by rows, made ...
+        self._flange_tick = -1  # ... on this tick
         self.equip(HELD_TOOL)
 
     # ---------------------------------------------------------- time
