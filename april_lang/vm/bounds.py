@@ -19,6 +19,13 @@ MAX_FLOW_BLOCKS = 400  # beyond this many blocks nothing is carried between bloc
 class FlowBounds(Emitter):
     """Constant slots and FOR counters of one code object."""
 
+    # Set by the structured translator (structured.py) that this mixin serves.
+    flow: Flow
+    exit_facts: dict[int, tuple[dict, dict, dict]]
+    edge_facts: dict[int, dict[str, tuple[int, int]]]
+    flow_preds: dict[int, list[int]]
+    stores: dict[int, set[str]]
+
     def variable_of(self, op: str, a: int) -> str | None:
         """The host local an instruction loads or stores, when it is one no other code can touch."""
         if self.code.level == 0:
