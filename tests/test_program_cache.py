@@ -296,3 +296,16 @@ def test_a_conformance_program_prints_the_same_from_the_cache(cache: Path, path:
         status = main(["run", str(path)], out, err, io.StringIO(stdin))
         assert (status, out.getvalue(), err.getvalue()) == expected
     assert len(entries(cache)) == 1
+
+
+def test_a_fault_in_a_later_part_of_a_long_body_reads_the_same(cache: Path, tmp_path: Path) -> None:
+    """A long body is translated into several host functions (vm/structured.py, PART_LINES): from
+    the cache, each part's positions and its place in the chain of calls are the same."""
+    from tests.test_vm_cli import long_program
+
+    program = tmp_path / "long.april"
+    program.write_text(long_program(1500, fault_at=1400))
+    first = run(str(program))
+    assert first[0] == 3 and "division by zero" in first[2] and "in Long (module body)" in first[2]
+    assert run(str(program)) == first
+    assert len(entries(cache)) == 1
