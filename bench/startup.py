@@ -8,6 +8,8 @@
   hello-warm  april run programs/hello.april      (the compile taken from the program cache, run)
   check       april check programs/table1a.april  (the front end on a robot program; nothing runs)
   repl        april repl, fed ':quit'              (the session ready for its first input, then gone)
+  repl-input  april repl, fed an import, a statement and ':quit'  (what the first input adds: the
+                                                   front end, imported by it, and its compile)
 
 The program cache (april_lang/program_cache.py) is a folder of this benchmark's own: emptied before
 each hello-cold, filled for hello-warm. Each command is run once to warm Python's bytecode caches
@@ -45,6 +47,7 @@ def commands() -> dict[str, tuple[list[str], str]]:
         "hello-warm": ([*april, "run", "programs/hello.april"], ""),
         "check": ([*april, "check", "programs/table1a.april"], ""),
         "repl": ([*april, "repl"], ":quit\n"),
+        "repl-input": ([*april, "repl"], 'FROM InOut IMPORT WriteString;\nWriteString("hi")\n:quit\n'),
     }
 
 
