@@ -27,7 +27,7 @@ from april_lang.errors import (
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
 if TYPE_CHECKING:
     import argparse
-    from typing import TextIO
+    from typing import Any, TextIO
 
 USAGE = """usage: april run FILE [--trace CSV] [--plot PNG] [--replay HTML] [--snapshot PNG] [--gui]
                           [--period MS] [--seed N] [--max-steps N] [--max-instructions N] [--cell TOML]
@@ -223,7 +223,7 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO, stdin: TextIO) -
     try:
         if live is not None:
             live.line.robot_of = lambda: ctx.robot_instance
-            live.line.start()
+            ctx.make_robot = started_with(ctx.make_robot, live.line.start)
         try:
             machine = Machine(prog, ctx, cached.compiled if cached is not None else None)
             if cached is None:
@@ -264,6 +264,18 @@ class LiveStatus:
 
         same_terminal = stream is self.terminal or _isatty(stream)
         return Cleared(stream, self.line) if same_terminal else stream  # type: ignore[return-value]
+
+
+def started_with(make_robot: Any, start: Any) -> Any:
+    """make_robot, and the status line started once the robot is made: a run that moves no arm
+    starts no line and no thread (status_line.py)."""
+
+    def make() -> Any:
+        robot = make_robot()
+        start()
+        return robot
+
+    return make
 
 
 def live_status_line(err: TextIO) -> LiveStatus | None:

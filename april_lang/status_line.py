@@ -16,6 +16,7 @@ loop does no work for the line.
 
 from __future__ import annotations
 
+import _thread
 import os
 import time
 
@@ -24,8 +25,9 @@ if TYPE_CHECKING:
     from collections.abc import Callable
     from typing import Any, TextIO
 
-# threading is imported by the line itself: a run whose standard error is no terminal (or that
-# never makes a line) does not pay its import (about 1.5 ms, with functools).
+# threading is imported by start(), which cli.py calls when the run's robot is made: a run that
+# moves no arm (or whose standard error is no terminal) does not pay its import (about 1.5 ms, with
+# functools) and starts no thread.
 
 REFRESH = 0.25  # s between redraws (4 Hz)
 FIRST_AFTER = 0.5  # s a motion runs before the line first shows (short motions never flash it)
@@ -48,39 +50,42 @@ class StatusLine:
     its first use)."""
 
     def __init__(self, err: TextIO, robot_of: Callable[[], Any]):
-        import threading
-
         self.err = err  # the real standard error
         self.robot_of = robot_of
-        self.lock = threading.Lock()
+        self.lock = _thread.allocate_lock()  # (threading.Lock is this)
         self.shown = False
         # whether the terminal's cursor is at the start of a line: the line is drawn only there, so
         # that it never erases a line the program has begun (WriteString without WriteLn yet)
         self.at_line_start = True
-        self.stopped = threading.Event()
-        self.thread: threading.Thread | None = None
+        self.stopped = False
+        self.wake: Any = None  # a threading.Event, set by stop(): the redrawing thread's sleep
+        self.thread: Any = None
         self.moving_since: float | None = None  # wall-clock time the current motion was first seen
         self.clock: list[tuple[float, float]] = []  # (wall, simulated) samples of the last RATE_WINDOW
 
     def start(self) -> None:
         import threading
 
+        if self.thread is not None or self.stopped:
+            return
+        self.wake = threading.Event()
         self.thread = threading.Thread(target=self.run, name="april-status", daemon=True)
         self.thread.start()
 
     def stop(self) -> None:
-        """No more redraws; the line cleared. Safe to call twice."""
-        import threading
-
-        self.stopped.set()
-        if self.thread is not None and self.thread is not threading.current_thread():
-            self.thread.join()
+        """No more redraws; the line cleared. Safe to call twice, and without a start."""
+        self.stopped = True
+        if self.wake is not None:
+            self.wake.set()
+        thread = self.thread
+        if thread is not None and thread.ident != _thread.get_ident():
+            thread.join()
         self.thread = None
         with self.lock:
             self.clear_locked()
 
     def run(self) -> None:
-        while not self.stopped.wait(REFRESH):
+        while not self.stopped and not self.wake.wait(REFRESH):
             self.refresh(time.monotonic())
 
     def refresh(self, now: float) -> None:
@@ -90,7 +95,7 @@ class StatusLine:
         except Exception:  # noqa: BLE001 -- a line that cannot be made is not shown
             text = None
         with self.lock:
-            if self.stopped.is_set():
+            if self.stopped:
                 return
             if text is None or not self.at_line_start:
                 self.clear_locked()
@@ -133,7 +138,7 @@ class StatusLine:
             self.err.flush()
             self.shown = True
         except (OSError, ValueError):
-            self.stopped.set()
+            self.stopped = True
 
     def clear_locked(self) -> None:
         if not self.shown:

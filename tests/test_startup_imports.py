@@ -67,3 +67,22 @@ def test_the_robot_library_literals_are_the_runtime_values() -> None:
     assert (robot.FORCE_SENSOR, robot.PROX_SENSOR) == (int(V.Sensor.ForceSensor), int(V.Sensor.ProxSensor))
     assert math.isnan(robot.UND) and math.isnan(V.UND)
     assert sensors.NO_ECHO == V.NO_ECHO
+
+
+def test_a_run_at_a_terminal_that_moves_no_arm_starts_no_status_line(tmp_path: Path) -> None:
+    """The live status line (status_line.py) starts with the run's robot: hello at a terminal starts
+    no thread and imports no threading (standard error, here, a stream that says it is a terminal)."""
+    script = (
+        "import io, sys\nfrom april_lang.cli import main\n"
+        "class Terminal(io.StringIO):\n    def isatty(self): return True\n"
+        "status = main(['run', 'programs/hello.april'], io.StringIO(), Terminal(), io.StringIO())\n"
+        "print(status, 'threading' in sys.modules)\n"
+    )
+    env = {**os.environ, "APRIL_CACHE_DIR": str(tmp_path), "TERM": "xterm"}
+    env.pop("APRIL_NO_STATUS", None)
+    runs = [
+        subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=ROOT, env=env)
+        for _ in range(2)
+    ]
+    baseline = "threading" in floor()
+    assert [r.stdout for r in runs] == [f"0 {baseline}\n"] * 2, runs[0].stderr
