@@ -51,7 +51,12 @@ def folder() -> str | None:
     explicit = os.environ.get("APRIL_CACHE_DIR")
     if explicit:
         return explicit
-    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    base = os.environ.get("XDG_CACHE_HOME")
+    if not base:
+        home = os.path.expanduser("~")
+        if not os.path.isabs(home):  # no home to be had (no HOME, no user entry): no cache
+            return None
+        base = os.path.join(home, ".cache")
     return os.path.join(base, "april")
 
 

@@ -206,6 +206,22 @@ def test_april_no_cache_turns_it_off(cache: Path, tmp_path: Path, monkeypatch: p
     assert entries(cache) == []
 
 
+def test_the_folder_is_the_users_cache_unless_told(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
+    from april_lang import program_cache
+
+    monkeypatch.delenv("APRIL_CACHE_DIR", raising=False)
+    monkeypatch.setenv("XDG_CACHE_HOME", str(tmp_path / "xdg"))
+    assert program_cache.folder() == str(tmp_path / "xdg" / "april")
+    monkeypatch.delenv("XDG_CACHE_HOME")
+    monkeypatch.setenv("HOME", str(tmp_path / "home"))
+    assert program_cache.folder() == str(tmp_path / "home" / ".cache" / "april")
+    monkeypatch.setenv("HOME", "")  # no home: no cache (not a folder named ~ where the run is)
+    monkeypatch.setattr(os.path, "expanduser", lambda path: path)
+    assert program_cache.folder() is None
+    monkeypatch.setenv("APRIL_CACHE_DIR", str(tmp_path / "told"))
+    assert program_cache.folder() == str(tmp_path / "told")
+
+
 def test_a_damaged_entry_is_compiled_again(cache: Path, tmp_path: Path) -> None:
     program = write_program(tmp_path)
     first = run(str(program))
