@@ -11,7 +11,7 @@ from __future__ import annotations
 import re
 
 from april_lang.ast import Pos
-from april_lang.vm.emitter import HOST_LOCAL, TEMP, Emitter, Pending
+from april_lang.vm.emitter import HOST_LOCAL, TEMP, UNKNOWN, Emitter, Pending
 from april_lang.vm.support import RANGES
 
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
@@ -167,7 +167,9 @@ class CheckOps(Emitter):
         y, positive = self.divisor()
         x = self.pop()
         if positive:
+            lo, hi = self.operand_bounds(x, a, True) if a in RANGES else UNKNOWN
             self.push(self.temp(f"{x} // {y}"))
+            self.facts[self.stack[-1]] = (lo // int(y), hi // int(y))
         else:
             x = x if self.atom(x) else self.temp(x)
             self.checked(f"{x} // {y} if {y} > 0 else m2_div({x}, {y})", a)
@@ -176,6 +178,8 @@ class CheckOps(Emitter):
         y, positive = self.divisor()
         x = self.pop()
         self.push(self.temp(f"{x} % {y}" if positive else f"{x} % abs({y})"))
+        if positive:
+            self.facts[self.stack[-1]] = (0, int(y) - 1)  # x MOD y lies in [0..y-1], as gm2's
 
     def op_RDIV(self, a: Any, b: Any) -> None:
         y = self.pop_atom()
