@@ -213,6 +213,11 @@ CHAIN_HEAD = HEAD + "VAR a: ARRAY [0..18] OF INTEGER; r, c: INTEGER; s: [0..300]
             "r := r + c",
             "6:8: runtime error: INTEGER overflow (result 4000000000)",
         ),
+        (
+            "r := 2147483640; c := 25",
+            "r := r + c MOD 13 + c DIV 5",
+            "6:8: runtime error: INTEGER overflow (result 2147483652)",
+        ),
         ("r := 9; c := 3", "a[r - c + 10 - 1] := 7; r := 2000000000 + a[15]; WriteInt(r + 100000000, 0)", ""),
     ],
 )
