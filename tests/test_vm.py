@@ -160,7 +160,7 @@ def test_translation_keeps_bytecode_positions():
     src = f"{HEAD}VAR i: INTEGER;\nBEGIN\n  FOR i := 1 TO 3 DO WriteInt(i, 2) END\nEND T.\n"
     prog = compile_source(src, "t.mod")
     m = Machine(prog, make_context(Output(io.StringIO()), io.StringIO()))
-    assert "while True:" in m.sources[0]
+    assert "for g0 in range(" in m.sources[0]  # a FOR loop of step 1: the host's for
     lines = {pos.line for pos in prog.codes[0].positions}
     assert lines == {5, 6}
 

@@ -109,7 +109,7 @@ def test_structured_code_has_no_block_dispatch():
 
     prog = compile_source(HEAD + PROGRAMS["return from nested loops, and recursion"] + "\n", "t.mod")
     find = Translator(prog, 1, "t").translate()
-    assert find.count("while True:") == 2 and "pc ==" not in find
+    assert find.count(" in range(") == 2 and "pc ==" not in find  # two FOR loops: host for loops
     ack = Translator(prog, 2, "t").translate()
     assert "while" not in ack and "pc" not in ack
 
@@ -140,7 +140,7 @@ def test_a_counter_in_range_needs_no_index_check():
     body = "FOR i := 1 TO 10 DO a[i] := i END"
     src = f"{HEAD}VAR a: ARRAY [1..10] OF INTEGER; i: INTEGER;\nBEGIN\n  {body}\nEND T.\n"
     source = Translator(compile_source(src, "t.mod"), 0, "t", frozenset({0, 1, 2})).translate()
-    assert "f_index" not in source and "while True:" in source
+    assert "f_index" not in source and "for g1 in range(" in source
 
 
 def test_the_arrays_of_enclosing_procedures_are_fetched_once_and_stay_right():
@@ -455,3 +455,61 @@ def test_a_partition_loop_checks_only_where_its_index_moves():
     prog = compile_source(FLOW_PROGRAM % (body, "r := F(a, 0, 29999)"), "t.mod")
     source = Translator(prog, 1, "t").translate()
     assert source.count("f_index") == 2 and "f_wide" not in source and "f_overflow" not in source, source
+
+
+FOR_LOOPS = """MODULE T;
+FROM InOut IMPORT WriteInt, WriteLn, Write;
+TYPE Color = (red, green, blue, black);
+VAR i, j, n, s: INTEGER; c: CHAR; col: Color; b: BOOLEAN; k: CARDINAL;
+    a: ARRAY [1..10] OF INTEGER;
+PROCEDURE P(m: INTEGER): INTEGER;
+VAR x, y: INTEGER;
+BEGIN
+  y := 0;
+  FOR x := m TO m + 3 DO y := y + x END;
+  FOR x := m TO 0 BY -1 DO y := y + 1 END;
+  RETURN y * 100 + x
+END P;
+BEGIN
+  FOR i := 1 TO 5 DO END; WriteInt(i, 3);
+  FOR i := 5 TO 1 DO END; WriteInt(i, 3);
+  FOR i := 10 TO 1 BY -1 DO END; WriteInt(i, 3);
+  FOR i := 1 TO 10 BY 2 DO END; WriteInt(i, 3);
+  LOOP FOR i := 1 TO 10 DO IF i = 4 THEN EXIT END END END; WriteInt(i, 3);
+  n := 5; s := 0; FOR i := 1 TO n DO n := n - 1; s := s + i END; WriteInt(s, 3); WriteInt(n, 3);
+  FOR c := "a" TO "e" DO Write(c) END; Write(c);
+  s := 0; FOR col := red TO blue DO s := s + VAL(INTEGER, ORD(col)) END;
+  WriteInt(s, 3); WriteInt(VAL(INTEGER, ORD(col)), 3);
+  s := 0; FOR b := FALSE TO TRUE DO IF b THEN s := s + 10 ELSE s := s + 1 END END; WriteInt(s, 3);
+  s := 0; FOR k := 3 TO 0 BY -1 DO s := s + VAL(INTEGER, k) END; WriteInt(s, 3); WriteInt(VAL(INTEGER, k), 3);
+  FOR i := 1 TO 10 DO a[i] := i * i END;
+  s := 0; FOR i := 10 TO 2 BY -1 DO FOR j := 1 TO i - 1 DO IF a[j] > a[j + 1] THEN s := s + 1 END END END;
+  WriteInt(s, 3);
+  WriteInt(P(3), 6); WriteInt(P(-2), 6);
+  s := 0; FOR i := -3 TO 3 DO FOR j := i TO 3 DO s := s + j END END; WriteInt(s, 4);
+  WriteLn
+END T.
+"""
+
+
+def test_for_loops_as_host_for_loops_leave_the_counter_as_the_while_did():
+    """A FOR of step 1 or -1 is a host ``for counter in range(...)``: the counter ends at the
+    limit, at its start when the loop does not run, where EXIT left it; the limit is taken once;
+    CHAR, enumeration, BOOLEAN and CARDINAL counters; the flat translation agrees."""
+    r = run_source(FOR_LOOPS, "t.mod")
+    assert (r.status, r.stdout) == (0, "  5  5  1 11  4 15  0abcdee  3  2 11  6  0  0  2200  -202  28\n"), (
+        r.stderr
+    )
+    from april_lang.driver import compile_source
+    from april_lang.vm.translator import Translator
+
+    assert (
+        " in range("
+        in Translator(compile_source(FOR_LOOPS, "t.mod"), 0, "t", frozenset(range(64))).translate()
+    )
+    monkeypatch = pytest.MonkeyPatch()
+    monkeypatch.setattr(translator, "analyse", lambda *args: None)
+    try:
+        assert run_source(FOR_LOOPS, "t.mod").stdout == r.stdout
+    finally:
+        monkeypatch.undo()

@@ -176,3 +176,32 @@ class FlowBounds(Emitter):
         for b in after & before:
             out |= self.stores[b]
         return out
+
+    def range_loops(self, flow: Flow) -> dict[int, tuple[str, str, int, int, int]]:
+        """The FOR loops (of for_counters) that a host ``for counter in range(...)`` can run: a step
+        of 1 or -1, a limit that is a literal or a host local the loop does not store into, and
+        the compiler's last-pass test (counter = limit) just before the step. Header -> (counter,
+        limit, step, the step's block, the loop's exit). The counter ends as it would: at the
+        limit, or at its start when the loop does not run."""
+        instrs = self.code.instrs
+        out = {}
+        for h, (counter, _) in self.counters.items():
+            (_, _, _), (op1, a1, _), _, (_, exit_, _) = instrs[h : h + 4]
+            limit = self.variable_of(op1, a1) if op1.startswith("LOAD") else None
+            stores = [
+                i for b in flow.loops[h] for i in range(b, flow.end[b]) if instrs[i][0].startswith("STORE")
+            ]
+            step = [i for i in stores if self.variable_of(*instrs[i][:2]) == counter]
+            if limit is None or len(step) != 1 or any(limit in self.stores[b] for b in flow.loops[h]):
+                continue
+            s2 = step[0] - 3  # LOAD counter, CONST step, ADD, STORE counter, JUMP header
+            k = self.prog.constants[instrs[s2 + 1][1]]
+            if k not in (1, -1) or s2 not in flow.end or flow.end[s2] != s2 + 5 or s2 < h + 8:
+                continue
+            test = instrs[s2 - 4 : s2]
+            if [op for op, _, _ in test] != [instrs[h][0], op1, "EQ", "JUMP_IF_TRUE"]:
+                continue
+            if test[0][1] != instrs[h][1] or test[1][1] != a1 or test[3][1] != exit_:
+                continue
+            out[h] = (counter, self.constant_slots.get(limit, limit), k, s2, exit_)
+        return out

@@ -29,6 +29,7 @@ PART_LINES = 2000
 MAX_LOOP_NESTING = 16  # the host allows 20 statically nested blocks
 MAX_INDENT = 80  # and 100 levels of indentation
 
+LITERAL_INT = re.compile(r"\d+|\(-\d+\)")
 BOUND = re.compile(r"\(([vg]\d+) (<|<=|>|>=|==|!=) (-?\d+|[vg]\d+)\)")
 
 
@@ -55,6 +56,10 @@ class StructuredFlow(ControlOps, FlowBounds):
         self.edge_facts: dict[int, dict[str, tuple[int, int]]] = {}  # a branch's test, on its only way in
         self.stores = self.block_stores(flow)
         self.flow_preds = self.all_preds(flow)
+        # FOR loops written as host for loops (not under --max-instructions, which charges a pass
+        # where the while loop's back edge is)
+        self.ranges = self.range_loops(flow) if not self.budget else {}
+        self.range_steps = {s2: h for h, (_, _, _, s2, _) in self.ranges.items()}
         if self.tree(0):
             raise Unstructured("control falls off the function")
 
@@ -68,14 +73,30 @@ class StructuredFlow(ControlOps, FlowBounds):
         if len(self.loop_stack) >= MAX_LOOP_NESTING:
             raise Unstructured("loops nested too deep for the host")
         self.pos = self.code.positions[x]
-        self.line("while True:")
-        self.indent += 1
         saved_facts, saved_bounded = dict(self.facts), set(self.bounded)
         if x in self.counters:
             # the counter stays within [start, limit] all through its loop (its test is in the header)
             counter, bounds = self.counters[x]
             self.bounded.add(counter)
             self.facts[counter] = bounds
+        if x in self.ranges:
+            counter, limit, k, _, _ = self.ranges[x]
+            self.line(
+                f"for {counter} in range({counter}, {limit} + 1):"
+                if k > 0
+                else f"for {counter} in range({counter}, {limit} - 1, -1):"
+            )
+            # the header's test, which the range makes: the counter is not past the limit
+            lo, hi = (
+                (int(limit.strip("()")), int(limit.strip("()")))
+                if LITERAL_INT.fullmatch(limit)
+                else self.inherited(x)[0].get(limit, (-INFINITE, INFINITE))
+            )
+            start_lo, start_hi = self.facts[counter]
+            self.facts[counter] = (start_lo, min(start_hi, hi)) if k > 0 else (max(start_lo, lo), start_hi)
+        else:
+            self.line("while True:")
+        self.indent += 1
         self.loop_stack.append(x)
         self.loop_exits.append(set())
         fall = self.node_within(x, [c for c in flow.children[x] if c in body and flow.is_join(c)])
@@ -88,6 +109,11 @@ class StructuredFlow(ControlOps, FlowBounds):
         self.loop_stack.pop()
         self.facts, self.bounded = saved_facts, saved_bounded
         self.indent -= 1
+        if x in self.ranges:
+            exit_ = self.ranges[x][4]
+            self.line("else:")  # the range has run out: where the header's or the last pass's test goes
+            self.line(f"    pc = {exit_}")
+            exits.add(exit_)
         after = [c for c in flow.children[x] if c not in body] + self.deferred.pop(x, [])
         return self.sequence(exits, sorted(dict.fromkeys(after), key=flow.rpo.index))
 
@@ -136,6 +162,13 @@ class StructuredFlow(ControlOps, FlowBounds):
         self.current = x
         self.exit: tuple[Any, ...] | None = None
         end = flow.end[x]
+        if x in self.ranges or x in self.range_steps:
+            # a FOR loop's header test and its step: the host's for statement does both
+            self.exit_facts[x] = (self.flow_facts, self.flow_highs, self.flow_exprs)
+            return self.branch(x, x + 4 if x in self.ranges else self.range_steps[x])
+        last_pass = end in self.range_steps
+        if last_pass:
+            end -= 4  # the last-pass test (counter = limit): the range ends there
         for i in range(x, end):
             op, a, b = self.code.instrs[i]
             self.pos = self.code.positions[i]
@@ -143,6 +176,10 @@ class StructuredFlow(ControlOps, FlowBounds):
         self.settle()  # checks held back stay within their block
         self.exit_facts[x] = (self.flow_facts, self.flow_highs, self.flow_exprs)
         exit_, self.exit = self.exit, None
+        if last_pass:
+            if self.stack:
+                raise Unstructured("a value on the stack at a FOR loop's step")
+            return self.branch(x, end + 4)
         if exit_ is None:
             if self.code.instrs[end - 1][0] in TERMINATORS:
                 return set()
