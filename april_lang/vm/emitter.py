@@ -37,6 +37,8 @@ def operands(expr: str) -> set[str]:
 
 # an expression that reads no memory, given it has no "[": names, literals, operators, conversions
 PURE = re.compile(r"[\w\s.+\-*/%<>=!&|^~(),]*")
+CALL = re.compile(r"(\w+)\(")
+PURE_FUNCTIONS = frozenset(["float", "int", "chr", "abs", "ord"])  # (to_str and len read a list)
 
 
 UNKNOWN = (-(2**63), 2**63)
@@ -286,7 +288,8 @@ class Emitter:
             if self.atom(e):
                 continue
             if stored is None:
-                changed = "[" in e or "len(" in e or not PURE.fullmatch(e)
+                calls = CALL.findall(e)
+                changed = "[" in e or not PURE.fullmatch(e) or any(f not in PURE_FUNCTIONS for f in calls)
             else:
                 changed = re.search(rf"\b{stored}\b", e) is not None
             if changed:
