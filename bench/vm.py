@@ -1,7 +1,7 @@
 """VM benchmark: the same compute work written once in APRIL (bench/vm/NAME.april) and once in
 plain Python (bench/vm/NAME.py, the same algorithm), timed in the same run, best of 3.
 
-    .venv/bin/python bench/vm.py [--repeat 3] [NAME ...]
+    .venv/bin/python bench/vm.py [--repeat 3] [--phases] [NAME ...]
 
 Prints, per program, two measurements and their ratios april/CPython:
   - whole process: the wall time of `april run NAME.april` against `python NAME.py` (the same
@@ -13,6 +13,7 @@ then the geometric means against the bar (<= 1.5x), and start-up: the wall time 
 programs/hello.april` against `python -c pass` and against gm2 compiling and running the same
 program (skipped with a message when gm2 is not installed).
 Both versions of each program must print the same result, or the benchmark stops with an error.
+With --phases, only where one process spends the time of each program: front end, translation, run.
 """
 
 from __future__ import annotations
@@ -81,6 +82,30 @@ def vm_execution(name: str, repeat: int) -> tuple[float, float, str, str]:
     return april_t, python_t, april_out, python_out
 
 
+def phases(names: list[str], repeat: int) -> None:
+    """In this process, per program, the best time of each phase: the front end (parse, check,
+    compile to bytecode), the translation (bytecode into Python functions and CPython's compile of
+    them: Machine()), the run."""
+    from april_lang.driver import Output, RunOptions, compile_source, make_context
+    from april_lang.vm import Machine
+
+    print(f"\n{'program':<10} {'front end':>10} {'translation':>12} {'run':>9}")
+    for name in names:
+        path = SUITE / f"{name}.april"
+        best = [math.inf, math.inf, math.inf]
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            prog = compile_source(path.read_text(), str(path))
+            t1 = time.perf_counter()
+            ctx = make_context(Output(io.StringIO()), io.StringIO(), RunOptions(), None, str(path))
+            machine = Machine(prog, ctx)
+            t2 = time.perf_counter()
+            machine.run()
+            t3 = time.perf_counter()
+            best = [min(b, t) for b, t in zip(best, (t1 - t0, t2 - t1, t3 - t2), strict=True)]
+        print(f"{name:<10} {best[0] * 1000:8.0f} ms {best[1] * 1000:10.0f} ms {best[2]:7.3f} s")
+
+
 def compute_suite(names: list[str], repeat: int) -> tuple[list[float], list[float]]:
     print(f"{'':<10} {'whole process':^29}   {'VM execution':^29}")
     head = f"{'april s':>9} {'CPython s':>10} {'ratio':>7}"
@@ -137,9 +162,13 @@ def startup(repeat: int) -> None:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--phases", action="store_true", help="only the time of each phase, in one process")
     parser.add_argument("names", nargs="*", help="programs of bench/vm (default: all)")
     args = parser.parse_args()
     names = args.names or sorted(p.stem for p in SUITE.glob("*.april"))
+    if args.phases:
+        phases(names, args.repeat)
+        return
     whole, execution = compute_suite(names, args.repeat)
     print()
     for what, ratios in (("whole process", whole), ("VM execution", execution)):
