@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Callable, Iterator
+from operator import itemgetter
 
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
 if TYPE_CHECKING:
@@ -189,6 +190,9 @@ class ParseTable:
         self.rules = rules
         self.start_states: dict[str, int] = tables.START
         self.end_states: dict[str, int] = tables.END
+        # What Parser.parse_from_state reduces by: (size, origin, build) of each rule, build None
+        # for a ?rule of one child (the value stays, only the state changes).
+        self.steps: list[tuple[int, str, Callable[[list], Any] | None]] = []
 
 
 class ParserState:
@@ -246,6 +250,7 @@ class Parser:
     def __init__(self, tables: Any, builder: Any):
         self.lexer = Lexer(tables)
         self.table = ParseTable(tables, [Rule(r[0], r[1], rule_builder(r, builder)) for r in tables.RULES])
+        self.table.steps = [(r[1], r[0], step_builder(r, builder)) for r in tables.RULES]
 
     def parse(self, text: str, start: str, on_error: Callable[[UnexpectedInput], bool] | None = None) -> Any:
         thread = LexerThread(self.lexer, LexerState(text))
@@ -284,10 +289,73 @@ class Parser:
     def parse_from_state(
         self, state: ParserState, thread: LexerThread, last_token: Token | None = None
     ) -> Any:
+        """Lex and parse to the end of the input (the start symbol's value), or raise the error.
+
+        The lexer of Lexer.next_token and the automaton of ParserState.feed_token, in one loop
+        with their state in local variables (a large program spends its parse here: a call per
+        token and per reduction, and an attribute per variable, cost a third of the time). On an
+        error the lexer's state is written back first, as next_token leaves it, so that the
+        repair (parser.py) and resumption find everything where the two methods would have.
+        """
+        lexer, lexing = self.lexer, thread.state
+        text, pos, line, line_start = lexing.text, lexing.pos, lexing.line, lexing.line_start
+        size = len(text)
+        match, ignore, newlines = lexer.scanner.match, lexer.ignore, lexer.newlines
+        retype = lexer.retype
+        states, values = state.state_stack, state.value_stack
+        actions, steps = self.table.actions, self.table.steps
+        new_token = str.__new__
+        token = last_token
         try:
-            token = last_token
-            for token in thread.lex():
-                state.feed_token(token)
+            while pos < size:
+                found = match(text, pos)
+                if found is None:
+                    raise UnexpectedCharacters(text, pos, line, pos - line_start + 1)
+                kind = found.lastgroup
+                assert kind is not None  # every alternative of the scanner is a named group
+                start, pos = pos, found.end()
+                token_line, column = line, start - line_start + 1
+                if kind in newlines:
+                    count = text.count("\n", start, pos)
+                    if count:
+                        line += count
+                        line_start = text.rindex("\n", start, pos) + 1
+                if kind in ignore:
+                    continue
+                value = text[start:pos]
+                retyped = retype.get(kind)
+                if retyped is not None:
+                    kind = retyped.get(value, kind)
+                token = new_token(Token, value)
+                token.type, token.start_pos, token.line, token.column = kind, start, token_line, column
+                token.end_line, token.end_column, token.end_pos = line, pos - line_start + 1, pos
+                while True:  # the automaton: reductions, then the shift of the token
+                    row = actions[states[-1]]
+                    action = row.get(kind)
+                    if action is None:
+                        raise UnexpectedToken(token, {s for s in row if s.isupper()})
+                    if action >= 0:
+                        states.append(action)
+                        values.append(token)
+                        break
+                    popped, origin, build = steps[-action - 1]
+                    if build is None:  # a ?rule of one child: the child is the value
+                        states[-1] = actions[states[-2]][origin]
+                        continue
+                    if popped:
+                        children = values[-popped:]
+                        del states[-popped:]
+                        del values[-popped:]
+                    else:
+                        children = []
+                    values.append(build(children))
+                    states.append(actions[states[-1]][origin])
+        except UnexpectedInput as error:
+            lexing.pos, lexing.line, lexing.line_start, lexing.last_token = pos, line, line_start, token
+            error.parser = Resumable(self, state, thread)
+            raise
+        lexing.pos, lexing.line, lexing.line_start, lexing.last_token = pos, line, line_start, token
+        try:
             end = Token.new_borrow_pos("$END", "", token) if token else Token("$END", "", 0, 1, 1)
             return state.feed_token(end, True)
         except UnexpectedInput as error:
@@ -325,5 +393,63 @@ def rule_builder(rule: tuple, builder: Any) -> Callable[[list], Any]:
         if method is None:
             return kept  # a _rule: its parent splices it
         return method(*kept)
+
+    return build
+
+
+def step_builder(rule: tuple, builder: Any) -> Callable[[list], Any] | None:
+    """rule_builder's build with its choices made once, for the parse loop: None for a ?rule of
+    one child (the child is the value); for a rule that splices a _rule, rule_builder's build.
+
+    Without splices the kept children are fixed: `picks` indexes them, a placeholder picks the
+    None appended after the children (index size).
+    """
+    _origin, size, name, expand1, include, nones = rule
+    if size == 1 and expand1 and not nones and include in (None, ((0, False, 0),)):
+        return None
+    if include is not None and any(spliced for _index, spliced, _placeholders in include):
+        return rule_builder(rule, builder)
+    method = getattr(builder, name, None) if name is not None else None
+    if include is None:
+        picks = list(range(size))
+    else:
+        picks = []
+        for index, _spliced, placeholders in include:
+            picks += [size] * placeholders + [index]
+    picks += [size] * nones
+    padded = size in picks
+    if expand1 and len(picks) == 1:
+        return _picked_one(picks[0], padded)
+    if method is None:
+        return _picked_list(picks, padded)
+    return _called(method, picks, padded, size)
+
+
+def _picked_one(pick: int, padded: bool) -> Callable[[list], Any]:
+    if padded:
+        return lambda children: None
+    return lambda children: children[pick]
+
+
+def _picked_list(picks: list[int], padded: bool) -> Callable[[list], Any]:
+    def build(children: list) -> list:
+        if padded:
+            children.append(None)
+        return [children[i] for i in picks]
+
+    return build
+
+
+def _called(method: Callable, picks: list[int], padded: bool, size: int) -> Callable[[list], Any]:
+    if picks == list(range(size)):
+        return lambda children: method(*children)
+    if len(picks) <= 1:
+        return lambda children: method(*[None if i == size else children[i] for i in picks])
+    get = itemgetter(*picks)
+
+    def build(children: list) -> Any:
+        if padded:
+            children.append(None)
+        return method(*get(children))
 
     return build

@@ -154,3 +154,25 @@ def test_parse_needs_no_lark(text, tmp_path):
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 0, r.stderr
     assert r.stdout.strip() == "[]"
+
+
+class Recorder:
+    """A builder whose every method returns its name and arguments."""
+
+    def __getattr__(self, name):
+        return lambda *args: (name, args)
+
+
+def test_the_parse_loops_reductions_build_what_the_rules_say():
+    """lalr.step_builder (the parse loop's reductions) gives what lalr.rule_builder gives, for
+    every rule; None (the state changes, the value stays) only where that is the one child."""
+    for rule in tables.RULES:
+        _origin, size, _name, _expand1, include, _nones = rule
+        spliced = {index for index, splice, _ in include or () if splice}
+        children = [[f"s{i}a", f"s{i}b"] if i in spliced else f"c{i}" for i in range(size)]
+        expected = lalr.rule_builder(rule, Recorder())(list(children))
+        step = lalr.step_builder(rule, Recorder())
+        if step is None:
+            assert size == 1 and expected == children[0], rule
+        else:
+            assert step(list(children)) == expected, rule
