@@ -17,6 +17,7 @@ from collections.abc import Mapping
 from april_lang import ast as A
 from april_lang import types as T
 from april_lang.errors import CompileErrors, Diagnostic
+from april_lang.gc_pause import collector_paused
 from april_lang.loader import ModuleLoader
 from april_lang.record import field, record
 from april_lang.standard import STANDARD
@@ -188,6 +189,7 @@ class Checker:
 
     # ------------------------------------------------------------ modules
 
+    @collector_paused
     def check_module(self, mod: A.Module) -> ModuleInfo:
         self.scope = Scope(mod.name.name, 0, self.universe)
         self.info = ModuleInfo(mod.name.name, self.scope)
@@ -207,6 +209,7 @@ class Checker:
         self.reveal_all()
         return self.info
 
+    @collector_paused
     def check_definition(self, tree: A.DefinitionModule) -> ModuleInfo:
         """`april check Name.def`: the definition module alone (and the definitions it imports)."""
         self.begin_session(tree.name.name)
@@ -218,6 +221,7 @@ class Checker:
         assert self.info is not None
         return self.info
 
+    @collector_paused
     def check_implementation(self, tree: A.Module, filename: str) -> ModuleInfo:
         """`april check Name.mod` of an implementation module: it against its definition (and
         the modules they import), as a program importing Name would have them checked."""

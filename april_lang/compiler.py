@@ -11,6 +11,7 @@ from april_lang import ast as A
 from april_lang import types as T
 from april_lang.checker import ModuleInfo, UnitInfo, WithField
 from april_lang.chunk import Code, NativeProc, Program
+from april_lang.gc_pause import collector_paused
 from april_lang.standard import STANDARD
 from april_lang.symbols import ProcSym, VarSym
 from april_lang.types import arith_kind, range_of
@@ -41,6 +42,10 @@ class Compiler:
         self.prog = Program(info.name, filename, source)
         self.code: Code = Code(info.name, 0)
         self.proc_index: dict[int, int] = {}  # id(ProcSym) -> index in prog.codes
+        self.code_scopes: dict[int, Any] = {}  # id(Code) of a procedure -> its scope
+        # prog.constant by a dict: (type, value) -> its index, for the first len_indexed constants
+        self.constant_index: dict[tuple[type, Any], int] = {}
+        self.len_indexed = 0
         self.native_index: dict[tuple[str, str], int] = {}
         self.loop_exits: list[list[int]] = []
         self.pos = A.Pos(0, 0)
@@ -71,7 +76,9 @@ class Compiler:
         """Compile procedures (the REPL: those declared after the module was first compiled)."""
         for p in procs:
             self.proc_index[id(p)] = len(self.prog.codes)
-            self.prog.codes.append(Code(p.qualname, p.level, file=p.file))
+            code = Code(p.qualname, p.level, file=p.file)
+            self.code_scopes.setdefault(id(code), p.scope)
+            self.prog.codes.append(code)
         for p in procs:
             self.proc(p)
 
@@ -178,7 +185,26 @@ class Compiler:
         return len(self.code.instrs)
 
     def const(self, value: Any) -> None:
-        self.emit("CONST", self.prog.constant(value))
+        self.emit("CONST", self.constant(value))
+
+    def constant(self, value: Any) -> int:
+        """prog.constant(value) (the first equal constant of the same type, else a new one), found
+        in a dict rather than by a search of every constant (a large program's strings made that
+        quadratic); the constants appended since the last call are indexed first."""
+        constants, index = self.prog.constants, self.constant_index
+        for i in range(self.len_indexed, len(constants)):
+            key = _constant_key(constants[i])
+            if key is not None:
+                index.setdefault(key, i)
+        self.len_indexed = len(constants)
+        key = _constant_key(value)
+        if key is None:
+            return self.prog.constant(value)
+        found = index.get(key)
+        if found is not None:
+            return found
+        constants.append(value)
+        return index.setdefault(key, len(constants) - 1)
 
     def temp_slot(self) -> VarSym:
         """A hidden variable of the current procedure (CASE selectors, FOR limits)."""
@@ -188,10 +214,7 @@ class Compiler:
         return sym
 
     def current_scope(self) -> Any:
-        for p in self.info.procs:
-            if self.prog.codes[self.proc_index[id(p)]] is self.code:
-                return p.scope
-        return self.info.scope
+        return self.code_scopes.get(id(self.code), self.info.scope)
 
     # ------------------------------------------------------------ variables
 
@@ -319,7 +342,7 @@ class Compiler:
                 self.emit("COPY_STR", pos=target.pos)
             else:
                 self.expr(value)
-                self.emit("COPY", self.prog.constant(shape_of(tt)), pos=target.pos)
+                self.emit("COPY", self.constant(shape_of(tt)), pos=target.pos)
             return
         simple = self.simple_var(target)
         if simple is not None:
@@ -372,7 +395,7 @@ class Compiler:
                 ):
                     pass
             if isinstance(v, str):
-                self.emit("STR_ARG", self.prog.constant(v))
+                self.emit("STR_ARG", self.constant(v))
             else:
                 self.const(v)
             self.pos = saved
@@ -530,7 +553,7 @@ class Compiler:
                 if native:
                     self.const(s)
                 else:
-                    self.emit("STR_ARG", self.prog.constant(s))
+                    self.emit("STR_ARG", self.constant(s))
                 return 1
             if T.base_of(a.type) is T.CHAR:
                 self.expr(a)
@@ -727,5 +750,24 @@ class Compiler:
         self.code.instrs[jump] = ("CASE_JUMP", k, 0)
 
 
+def _constant_key(value: Any) -> tuple[type, Any] | None:
+    """What Program.constant compares a constant by, as a dict key: its type and value. None for
+    a value not of the plain kinds below (Program.constant searches for those itself), a float
+    NaN (equal to nothing, so never shared) or a tuple that holds a list (no key)."""
+    kind = type(value)
+    if kind not in _KEYED_CONSTANTS or (kind is float and value != value):
+        return None
+    if kind is tuple:
+        try:
+            hash(value)
+        except TypeError:
+            return None
+    return (kind, value)
+
+
+_KEYED_CONSTANTS = {int, float, str, bool, tuple, type(None)}
+
+
+@collector_paused
 def compile_program(mod: A.Module, info: ModuleInfo, filename: str, source: str) -> Program:
     return Compiler(info, filename, source).compile_module(mod)

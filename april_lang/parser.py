@@ -33,6 +33,7 @@ from itertools import islice
 from april_lang import ast
 from april_lang.comments import Cleaned, LineIndex, blank_comments
 from april_lang.errors import CompileErrors, Diagnostic
+from april_lang.gc_pause import collector_paused
 from april_lang.lalr import Parser, ParserState, Token, UnexpectedCharacters, UnexpectedInput, UnexpectedToken
 from april_lang.record import record
 
@@ -84,6 +85,7 @@ def _tables() -> Any:
     return build(grammar)
 
 
+@collector_paused
 def _parse(source: str, start: str) -> Any:
     """Scan, parse from the start symbol, check END names and nesting; raise on any error."""
     cleaned = blank_comments(source, cut_illegal=True)
