@@ -116,13 +116,13 @@ def python_program(size: int) -> str:
 
 def front_end(text: str) -> dict[str, float]:
     """Seconds of each phase of the front end on one program."""
-    start = time.perf_counter()
+    start = time.process_time()
     tree = parse_module(text, "big.april")
-    parsed = time.perf_counter()
+    parsed = time.process_time()
     info = Checker().check_module(tree)
-    checked = time.perf_counter()
+    checked = time.process_time()
     compile_program(tree, info, "big.april", text)
-    done = time.perf_counter()
+    done = time.process_time()
     return {"parse": parsed - start, "check": checked - parsed, "compile": done - checked}
 
 
@@ -150,9 +150,9 @@ def large_program(megabytes: float, repeat: int) -> None:
 
 
 def timed_compile(text: str) -> dict[str, float]:
-    start = time.perf_counter()
+    start = time.process_time()
     compile(text, "big.py", "exec")
-    return {"compile": time.perf_counter() - start}
+    return {"compile": time.process_time() - start}
 
 
 # ---------------------------------------------------------------- part 2: linearity
@@ -178,13 +178,13 @@ def inputs(size: int) -> dict[str, str]:
 def parse_time(text: str, repeat: int) -> tuple[float, int]:
     best, count = float("inf"), 0
     for _ in range(repeat):
-        start = time.perf_counter()
+        start = time.process_time()
         try:
             parse_module(text)
             count = 0
         except CompileErrors as e:
             count = len(e.diagnostics)
-        best = min(best, time.perf_counter() - start)
+        best = min(best, time.process_time() - start)
     return best, count
 
 
