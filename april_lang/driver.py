@@ -21,6 +21,7 @@ from april_lang.errors import (
     format_compile_warning,
     format_runtime_error,
 )
+from april_lang.gc_pause import collector_paused
 from april_lang.loader import ModuleLoader, search_folders
 from april_lang.record import field, record
 from april_lang.stdlib.native import NativeContext, NativeModule
@@ -65,6 +66,7 @@ def parse(source: str, filename: str) -> Any:
     return parse_module(source, filename)
 
 
+@collector_paused  # (gc_pause.py: the whole front end, its garbage freed in one pass after)
 def compile_source(
     source: str,
     filename: str = "<input>",
@@ -90,6 +92,7 @@ def compile_source(
     return compile_program(tree, info, filename, source)
 
 
+@collector_paused
 def check_source(
     source: str,
     filename: str = "<input>",

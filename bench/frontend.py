@@ -1,7 +1,8 @@
 """Front-end benchmark, two parts in one run.
 
-1. Throughput on a large valid program (the whole front end: parse, check, compile to bytecode),
-   against CPython's compile() of a Python file of the same size doing the same things:
+1. Throughput on a large valid program (the whole front end: parse, check, compile to bytecode,
+   and the collection that frees its garbage after), against CPython's compile() of a Python
+   file of the same size doing the same things (CPU seconds, the best of --repeat):
 
        lines/s of each, and the ratio of seconds for the same megabytes (APRIL / CPython)
 
@@ -27,6 +28,7 @@ ratio of the per-MB times between the largest and the smallest size (the bar: be
 from __future__ import annotations
 
 import argparse
+import gc
 import random
 import sys
 import time
@@ -37,6 +39,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from april_lang.checker import Checker  # noqa: E402
 from april_lang.compiler import compile_program  # noqa: E402
 from april_lang.errors import CompileErrors  # noqa: E402
+from april_lang.gc_pause import collector_paused  # noqa: E402
 from april_lang.parser import parse_module  # noqa: E402
 
 BAR = 2.0
@@ -115,7 +118,18 @@ def python_program(size: int) -> str:
 
 
 def front_end(text: str) -> dict[str, float]:
-    """Seconds of each phase of the front end on one program."""
+    """CPU seconds of each phase of the front end on one program, as driver.compile_source runs
+    them (the collector paused throughout, gc_pause.py), and of the collection that frees the
+    tree and symbols after (a run pays it at its first collection)."""
+    times = phases(text)
+    start = time.process_time()
+    gc.collect()
+    times["collection after"] = time.process_time() - start
+    return times
+
+
+@collector_paused
+def phases(text: str) -> dict[str, float]:
     start = time.process_time()
     tree = parse_module(text, "big.april")
     parsed = time.process_time()
