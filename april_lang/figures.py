@@ -29,7 +29,7 @@ import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from april_lang.runtime.force_loop import CONTACT_GONE, CONTACT_GONE_MIN, CONTACT_MADE  # the runtime's own
+from april_lang.runtime.contact_thresholds import CONTACT_GONE, CONTACT_GONE_MIN, CONTACT_MADE
 
 FORCE_AXES = ("fx", "fy", "fz", "mx", "my", "mz")
 IR_AXES = ("d_RF", "d_LF", "d_RC", "d_LC", "d_RE", "d_LE")

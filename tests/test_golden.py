@@ -6,6 +6,8 @@ from __future__ import annotations
 
 import io
 import shutil
+import subprocess
+import sys
 import xml.etree.ElementTree as ET
 from pathlib import Path
 
@@ -213,6 +215,32 @@ def test_contact_losses_count_made_then_gone():
     f = figures.motion_figures(motion)
     assert f["fz_peak"] == 5.0 and f["end_reached"] == 1 and f["time"] == 7.0 and f["line"] == 7
     assert "d_RF_rms" not in f
+
+
+def test_april_test_of_a_plain_program_loads_no_numpy(tmp_path):
+    """`april test` reads traces (figures.py) with the force loop's thresholds, but a plain
+    program's test needs neither the robot runtime nor numpy (the start of a test run)."""
+    shutil.copy(PROGRAMS / "hello.april", tmp_path)
+    shutil.copy(PROGRAMS / "hello.expected", tmp_path)
+    code = (
+        "import sys\nfrom april_lang import cli\n"
+        f"status = cli.main(['test', {str(tmp_path)!r}])\n"
+        "print(status, sorted(m for m in sys.modules if m == 'numpy' or m.startswith('april_lang.runtime.')))"
+    )
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=PROGRAMS.parent)
+    assert r.returncode == 0, r.stderr
+    loaded = "['april_lang.runtime.contact_thresholds', 'april_lang.runtime.errors']"
+    assert r.stdout.splitlines()[-1] == f"0 {loaded}"
+
+
+def test_the_thresholds_of_figures_are_the_force_loops():
+    from april_lang.runtime import force_loop
+
+    assert (figures.CONTACT_MADE, figures.CONTACT_GONE, figures.CONTACT_GONE_MIN) == (
+        force_loop.CONTACT_MADE,
+        force_loop.CONTACT_GONE,
+        force_loop.CONTACT_GONE_MIN,
+    )
 
 
 def test_parse_checks():

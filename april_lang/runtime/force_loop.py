@@ -28,15 +28,13 @@ import numpy as np
 
 from april_lang.runtime import damping, stability
 from april_lang.runtime.contact_estimate import TOUCH_FORCE, StiffnessEstimate, SurfaceTracker
+from april_lang.runtime.contact_thresholds import CONTACT_GONE, CONTACT_GONE_MIN, CONTACT_MADE
 from april_lang.runtime.guard import Oscillation, StabilityGuard
 from april_lang.runtime.values import AXES
 
 if TYPE_CHECKING:
     from april_lang.runtime.robot import Robot
 
-CONTACT_MADE = 0.5  # contact is made when |f| reaches half the setpoint on a setpoint axis
-CONTACT_GONE = 0.2  # ... and lost when every such |f| stays below a fifth of it (or 0.5 N)
-CONTACT_GONE_MIN = 0.5  # N (N·m)
 BOUNCE_PEAK = 1.5  # setpoints: a contact that broke after pressing this hard bounced
 STIFFNESS_STEP = 0.02  # the scheduled gain is worked out again when the estimate moves 2 %
 UNITS = ("N", "N", "N", "N·m", "N·m", "N·m")
