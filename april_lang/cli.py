@@ -34,11 +34,13 @@ USAGE = """usage: april run FILE [--trace CSV] [--plot PNG] [--replay HTML] [--s
                           [--set NAME=VALUE ...] [-I DIR]...
        april check FILE [-I DIR]...     (FILE may be a definition module, Name.def)
        april disasm FILE [--python] [-I DIR]...
-       april repl [--gui] [--period MS] [--seed N] [--max-steps N] [--cell TOML] [-I DIR]...
+       april repl [--gui] [--period MS] [--seed N] [--max-steps N] [--max-instructions N] [--cell TOML]
+                  [-I DIR]...
        april lsp        (the language server, for editors: docs/editors.md)
        april test [PATH ...] [--update] [-j N] [--junit FILE] [-k PATTERN] [--timeout S]
        april sweep FILE [--period LIST] [--seed LIST] [--cell FILE ...] [--set NAME=V1,V2 ...]
-                        [--max-steps N] [-j N] [--ray ADDRESS] [-o CSV] [--plot PNG] [--timeout S]
+                        [--max-steps N] [--max-instructions N] [-j N] [--ray ADDRESS] [-o CSV]
+                        [--plot PNG] [--timeout S]
        april            (the same as april repl)
   -I DIR: look for imported user modules (Name.def, Name.mod) in DIR too; APRIL_PATH as well"""
 
@@ -186,8 +188,7 @@ def cmd_run(args: argparse.Namespace, out: TextIO, err: TextIO, stdin: TextIO) -
             check_output_path(f"--{opt}", value)
     if args.plot and not module_installed("matplotlib"):
         raise UsageError("--plot needs matplotlib, which is not installed: pip install 'april-lang[plot]'")
-    if args.max_instructions is not None and args.max_instructions < 1:
-        raise UsageError(f"--max-instructions must be a positive number, found {args.max_instructions}")
+    max_instructions(args)  # (checked before the cache is looked at)
     source = read_source(args.file)
     loader = module_loader(args.file, args.includes)
     budget = args.max_instructions is not None  # the translation counts instructions
@@ -410,6 +411,13 @@ def cmd_disasm(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     return EXIT_OK
 
 
+def max_instructions(args: argparse.Namespace) -> int | None:
+    """--max-instructions N (run, repl, sweep): None, or a positive number."""
+    if args.max_instructions is not None and args.max_instructions < 1:
+        raise UsageError(f"--max-instructions must be a positive number, found {args.max_instructions}")
+    return args.max_instructions
+
+
 def cmd_repl(args: argparse.Namespace | None, out: TextIO, err: TextIO, stdin: TextIO) -> int:
     from april_lang.driver import RunOptions
     from april_lang.repl import run_repl
@@ -424,6 +432,7 @@ def cmd_repl(args: argparse.Namespace | None, out: TextIO, err: TextIO, stdin: T
             max_steps=args.max_steps,
             cell=args.cell,
             includes=args.includes,
+            max_instructions=max_instructions(args),
         )
     return run_repl(stdin, out, err, options)
 
@@ -484,6 +493,8 @@ def cmd_sweep(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         seeds = sweep.parse_ints(args.seed, "--seed") if args.seed else None
         sets = [sweep.parse_set(item) for item in args.params]
         extra = ["--max-steps", str(args.max_steps)] if args.max_steps else []
+        if max_instructions(args) is not None:
+            extra += ["--max-instructions", str(args.max_instructions)]
         jobs = sweep.plan(Path(args.file), periods, seeds, args.cell, sets, extra, args.timeout)
         rows = sweep.sweep(jobs, workers, args.ray, progress=err)
     except sweep.SweepError as e:

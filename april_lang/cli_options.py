@@ -95,10 +95,7 @@ def add_run_options(run: argparse.ArgumentParser) -> None:
         help="a number Params.Param(NAME) reads; repeatable (default: none)",
     )  # fmt: skip
     run.add_argument("--replay", metavar="HTML", help="write a web page that replays the run (default: none)")
-    run.add_argument(
-        "--max-instructions", metavar="N", type=int, default=None,
-        help="stop after about N bytecode instructions (default: no limit)",
-    )  # fmt: skip
+    add_max_instructions_option(run, "stop after about N bytecode instructions (default: no limit)")
     add_cell_options(run)
     add_include_option(run)
 
@@ -119,7 +116,13 @@ def add_disasm_options(p: argparse.ArgumentParser) -> None:
 
 def add_repl_options(p: argparse.ArgumentParser) -> None:
     add_cell_options(p)
+    add_max_instructions_option(p, "stop an input after about N bytecode instructions (default: no limit)")
     add_include_option(p)
+
+
+def add_max_instructions_option(p: argparse.ArgumentParser, help: str) -> None:
+    """--max-instructions N, of `run`, `repl` and `sweep` (docs/safety.md)."""
+    p.add_argument("--max-instructions", metavar="N", type=int, default=None, help=help)
 
 
 def add_lsp_options(p: argparse.ArgumentParser) -> None:
@@ -146,6 +149,7 @@ def add_sweep_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--max-steps", metavar="N", type=int, default=None, help="control periods per run (default: no limit)"
     )
+    add_max_instructions_option(p, "bytecode instructions per run, about (default: no limit)")
     p.add_argument(
         "-j", "--jobs", metavar="N", type=int, default=None, help="parallel runs (default: the CPUs)"
     )

@@ -85,6 +85,16 @@ class Session(ReplSession):
     def robot(self) -> Any:
         return self.ctx.robot_instance
 
+    def run_items(self, items: list[Any], text: str, filename: str) -> int:
+        """As ReplSession's, with --max-instructions N counted afresh for each input (and :load):
+        an input that computes too long stops with the runtime error, the next gets N again."""
+        limit = self.ctx.options.max_instructions
+        if limit is not None and self.machine is not None:  # (a new Machine makes its own)
+            from april_lang.vm import Budget
+
+            self.machine.namespace["f_budget"] = Budget(self.machine.namespace, limit).refill
+        return super().run_items(items, text, filename)
+
     def started(self, robot: Any) -> Any:
         """The robot was made (on the first robot call): start the :trace copy if one waits."""
         if self.trace_copy is not None and robot.trace is not None:

@@ -140,6 +140,27 @@ def test_an_error_does_not_end_the_session(tmp_path: Path) -> None:
     assert "Traceback" not in run.stderr
 
 
+def test_max_instructions_stops_an_input_and_the_next_gets_the_limit_again(tmp_path: Path) -> None:
+    """`april repl --max-instructions N`: each input (and :load) may run about N instructions."""
+    script = (
+        "FROM InOut IMPORT WriteInt, WriteLn;\n"
+        + "VAR i: INTEGER;\n"
+        + "LOOP INC(i) END;\n"  # endless: stopped
+        + "WriteInt(ORD(i > 100), 1); WriteLn;\n"
+        + "i := 0; WHILE i < 100 DO INC(i) END; WriteInt(i, 1); WriteLn;\n"  # within the limit again
+        + "i := 0; WHILE i < 100 DO INC(i) END; WriteInt(i, 1); WriteLn;\n"
+    )
+    env = dict(os.environ, HOME=str(tmp_path))
+    run = subprocess.run(
+        [sys.executable, "-m", "april_lang", "repl", "--max-instructions", "2000"],
+        input=script, capture_output=True, text=True, cwd=ROOT, env=env, timeout=120,
+    )  # fmt: skip
+    assert run.returncode == 0, run.stderr
+    assert run.stdout == "1\n100\n100\n"
+    assert run.stderr.count("runtime error: the run reached the --max-instructions limit of 2000") == 1
+    assert "<repl>:1:1: runtime error" in run.stderr
+
+
 def test_an_error_inside_an_earlier_procedure_shows_that_procedures_line(tmp_path):
     script = (
         "VAR a: ARRAY [1..3] OF INTEGER;\nPROCEDURE Poke(k: INTEGER); BEGIN a[k] := 0 END Poke;\nPoke(7);\n"

@@ -75,6 +75,22 @@ def test_a_row_per_variation_in_product_order(knob):
     assert "\r" not in err  # no progress bar off a terminal
 
 
+def test_max_instructions_bounds_each_run(tmp_path):
+    path = tmp_path / "spin.april"
+    path.write_text(
+        "MODULE Spin;\nFROM Params IMPORT Param;\nVAR i, n: INTEGER;\n"
+        "BEGIN\n  n := TRUNC(Param('n', 1.0));\n  i := 0;\n  WHILE i < n DO INC(i) END\nEND Spin.\n"
+    )
+    status, out, err = april(
+        "sweep", str(path), "--set", "n=10,1000000", "--max-instructions", "5000", "-j", "1"
+    )
+    assert status == 0, err
+    rows = rows_of(out)
+    assert [r["exit_status"] for r in rows] == ["0", "3"]
+    assert rows[1]["error"].startswith("spin.april:7:")
+    assert "the run reached the --max-instructions limit of 5000 instructions" in rows[1]["error"]
+
+
 def test_jobs_2_gives_the_rows_of_jobs_1(knob, tmp_path):
     one = april("sweep", str(knob), "--set", "k=0,1,2,3", "-j", "1")
     two = april("sweep", str(knob), "--set", "k=0,1,2,3", "-j", "2", "-o", str(tmp_path / "two.csv"))
@@ -99,6 +115,7 @@ def test_plot_writes_a_png(knob, tmp_path):
         (["--set", "k"], "--set"),
         (["--set", "k=1,two"], "'two' is not a number"),
         (["-j", "0"], "positive"),
+        (["--max-instructions", "0"], "--max-instructions must be a positive number"),
     ],
 )
 def test_usage_errors(knob, argv, words):
