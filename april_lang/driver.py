@@ -197,7 +197,8 @@ def make_context(
 
         def warn(message: str) -> None:
             out.flush()
-            warnings.write(f"{filename}:{ctx.line}:{ctx.col}: warning: {message}\n")
+            file = (ctx.code_file() if ctx.code_file is not None else None) or filename  # a module's
+            warnings.write(f"{file}:{ctx.line}:{ctx.col}: warning: {message}\n")
 
         ctx.warn = warn
     ctx.make_robot = robot_factory(ctx, options)

@@ -3,7 +3,8 @@ and what a golden test's NAME.checks file bounds.
 
     sim_time                  the simulated time of the last period, s
     status                    the Status of the last motion that ended (empty when none did)
-    cmK_line                  the source line of the K-th CompMove of the run (K from 1)
+    cmK_line                  the source line of the K-th CompMove of the run (K from 1): a number
+                              in the program, FILE:LINE (text) in a user module
     cmK_status                why it ended (EndReached, ContactLost, ...)
     cmK_end_reached           1 when its end condition ended it (any End... status), else 0
     cmK_time                  how long it ran, s
@@ -30,6 +31,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from april_lang.runtime.contact_thresholds import CONTACT_GONE, CONTACT_GONE_MIN, CONTACT_MADE
+from april_lang.runtime.trace_line import source_line
 
 FORCE_AXES = ("fx", "fy", "fz", "mx", "my", "mz")
 IR_AXES = ("d_RF", "d_LF", "d_RC", "d_LC", "d_RE", "d_LE")
@@ -90,8 +92,9 @@ def trace_figures(rows: list[dict[str, str]]) -> dict[str, Value]:
 
 def motion_figures(motion: Motion) -> dict[str, Value]:
     rows = motion.rows
+    file, line = source_line(motion.line)
     figures: dict[str, Value] = {
-        "line": int(motion.line),
+        "line": line if file is None else motion.line,
         "status": motion.status,
         "end_reached": int(motion.status.startswith("End")),
         "time": float(rows[-1]["t"]) - float(rows[0]["t"]),

@@ -14,6 +14,7 @@ from pathlib import Path
 import pytest
 
 from april_lang import cli, figures, golden
+from april_lang.runtime.trace_line import source_line
 
 pytest_plugins = ["pytester"]
 
@@ -229,7 +230,7 @@ def test_april_test_of_a_plain_program_loads_no_numpy(tmp_path):
     )
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=PROGRAMS.parent)
     assert r.returncode == 0, r.stderr
-    loaded = "['april_lang.runtime.contact_thresholds', 'april_lang.runtime.errors']"
+    loaded = [f"april_lang.runtime.{name}" for name in ("contact_thresholds", "errors", "trace_line")]
     assert r.stdout.splitlines()[-1] == f"0 {loaded}"
 
 
@@ -241,6 +242,19 @@ def test_the_thresholds_of_figures_are_the_force_loops():
         force_loop.CONTACT_GONE,
         force_loop.CONTACT_GONE_MIN,
     )
+
+
+def test_a_motion_in_a_user_module_has_its_file_and_line():
+    """The trace's `line` is FILE:LINE in a user module (docs/contract.md): cmK_line keeps it whole."""
+    row = {a: "0" for a in figures.FORCE_AXES} | {f"{a}_d": "0" for a in figures.FORCE_AXES}
+    cells = {"status": "", "motion": "CompMove", "line": "Skills.mod:31"}
+    rows = [row | cells | {"t": str(i)} for i in range(3)]
+    rows[-1]["status"] = "EndReached"
+    assert figures.trace_figures(rows)["cm1_line"] == "Skills.mod:31"
+    rows = [r | {"line": "12"} for r in rows]
+    assert figures.trace_figures(rows)["cm1_line"] == 12
+    assert source_line("Skills.mod:31") == ("Skills.mod", 31) and source_line("7") == (None, 7)
+    assert source_line("") == (None, 0) and source_line("C:/lib/M.mod:4") == ("C:/lib/M.mod", 4)
 
 
 def test_parse_checks():

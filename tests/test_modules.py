@@ -160,6 +160,30 @@ def test_runtime_error_in_a_module_names_its_file(tmp_path):
     assert lines[4].strip() == f"in Main (module body) at {main}:4:18"
 
 
+def test_a_runtime_warning_in_a_module_names_its_file(tmp_path):
+    """The same call in the program and in a module, at the same line and column of each: each
+    warns once (a warning is once per call site), at its own file."""
+    write(
+        tmp_path,
+        {
+            "Slow.def": "DEFINITION MODULE Slow;\nPROCEDURE Set;\nEND Slow.\n",
+            "Slow.mod": (
+                "IMPLEMENTATION MODULE Slow;\nFROM Robot IMPORT Speed;\nPROCEDURE Set;\n"
+                "BEGIN\n  Speed(0.05)\nEND Set;\nEND Slow.\n"
+            ),
+        },
+    )
+    main = tmp_path / "Main.mod"
+    main.write_text(
+        "MODULE Main;\nFROM Robot IMPORT Speed;\nIMPORT Slow;\n"
+        "BEGIN\n  Speed(0.05); Slow.Set; Slow.Set\nEND Main.\n"
+    )
+    run = run_source(main.read_text(), str(main))
+    assert run.status == 0, run.stderr
+    lines = [line.split(": warning: ")[0] for line in run.stderr.splitlines()]
+    assert lines == [f"{main}:5:3", f"{tmp_path / 'Slow.mod'}:5:3"]  # (both at line 5, column 3)
+
+
 def test_opaque_type_stays_opaque_to_clients(tmp_path):
     """Inside the implementation the opaque type is its pointer type; outside it has no fields."""
     case = HERE / "opaque"

@@ -124,6 +124,25 @@ def _long_trace(path: Path, seconds: float = 60.0, period: float = 0.001) -> int
     return n
 
 
+def test_a_module_line_shows_the_modules_source(tmp_path: Path, monkeypatch) -> None:
+    """A trace row of a motion in a user module has FILE:LINE in `line` (docs/contract.md): the
+    page gets the module's source, and each frame the line number and which file it is in."""
+    (tmp_path / "Skills.mod").write_text("IMPLEMENTATION MODULE Skills;\n  (* two *)\nEND Skills.\n")
+    (tmp_path / "main.april").write_text("MODULE main;\nBEGIN\nEND main.\n")
+    monkeypatch.chdir(tmp_path)  # the trace names the module's file as the run's errors do
+    _long_trace(tmp_path / "t.csv", seconds=0.2, period=0.028)
+    text = (tmp_path / "t.csv").read_text()
+    head, *rows = text.splitlines()
+    rows[3:] = [r.replace(",CompMove,41,", ",CompMove,Skills.mod:2,") for r in rows[3:]]
+    (tmp_path / "t.csv").write_text("\n".join([head, *rows]) + "\n")
+    replay.write_replay("t.csv", "t.html", RunInfo(period_ms=28, program="main.april"))
+    data = page_data(tmp_path / "t.html")
+    source = ["IMPLEMENTATION MODULE Skills;", "  (* two *)", "END Skills."]
+    assert data["modules"] == [{"name": "Skills.mod", "source": source}]
+    assert data["frames"]["line"][:3] == [41, 41, 41] and set(data["frames"]["line"][3:]) == {2}
+    assert data["frames"]["file"][:3] == [0, 0, 0] and set(data["frames"]["file"][3:]) == {1}
+
+
 def test_a_minute_at_one_millisecond_stays_a_reasonable_size(tmp_path: Path) -> None:
     n = _long_trace(tmp_path / "long.csv")
     replay.write_replay(str(tmp_path / "long.csv"), str(tmp_path / "long.html"), RunInfo(period_ms=1))

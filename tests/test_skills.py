@@ -4,7 +4,7 @@ the skills did is checked from the trace, so that the check holds when the contr
 and the goldens are regenerated.
 
 The trace's `line` column names the statement that started each motion; for the skills' motions
-that is a line of Skills.mod (the module the motion is written in).
+that is a line of Skills.mod (the module the motion is written in), written Skills.mod:LINE.
 """
 
 from __future__ import annotations
@@ -18,6 +18,7 @@ import numpy as np
 import pytest
 
 from april_lang.golden import run_program
+from april_lang.runtime.trace_line import source_line
 
 PROGRAMS = Path(__file__).resolve().parents[1] / "programs"
 SKILLS = (PROGRAMS / "Skills.mod").read_text().splitlines()
@@ -50,7 +51,42 @@ def motion(rows: list[dict[str, str]], kind: str, fz_d: str) -> list[dict[str, s
 def test_motions_are_traced_at_the_lines_of_the_skills_module(traces):
     for rows in traces.values():
         for r in rows:
-            assert r["motion"] in SKILLS[int(r["line"]) - 1], (r["motion"], r["line"])
+            file, line = source_line(r["line"])
+            assert file == "Skills.mod" and r["motion"] in SKILLS[line - 1], (r["motion"], r["line"])
+
+
+MAIN = """MODULE Main;
+FROM Frames IMPORT Shift;
+FROM Robot IMPORT Here, MoveS;
+IMPORT Step;
+BEGIN
+  MoveS(Shift(Here(), 0.0, 0.0, -5.0));
+  Step.Down;
+  MoveS(Shift(Here(), 0.0, 0.0, -5.0))
+END Main.
+"""
+STEP_DEF = "DEFINITION MODULE Step;\nPROCEDURE Down;\nEND Step.\n"
+STEP_MOD = """IMPLEMENTATION MODULE Step;
+FROM Frames IMPORT Shift;
+FROM Robot IMPORT Here, MoveS;
+PROCEDURE Down;
+BEGIN
+  MoveS(Shift(Here(), 0.0, 0.0, -5.0))
+END Down;
+END Step.
+"""
+
+
+def test_the_line_names_the_module_only_where_the_motion_is_in_one(tmp_path):
+    """The program's lines stay numbers (as before modules had files in the trace); a motion in
+    Step.mod, called from the program, is Step.mod:6, and the program's next motion its own line."""
+    (tmp_path / "main.april").write_text(MAIN)
+    (tmp_path / "Step.def").write_text(STEP_DEF)
+    (tmp_path / "Step.mod").write_text(STEP_MOD)
+    outcome = run_program(tmp_path / "main.april", ["--trace", "t.csv"], subprocess_=True)
+    assert outcome.status == 0, outcome.stderr
+    rows = list(csv.DictReader(io.StringIO((tmp_path / "t.csv").read_text())))
+    assert list(dict.fromkeys(r["line"] for r in rows)) == ["6", "Step.mod:6", "8"]
 
 
 @pytest.mark.parametrize(("force", "travel"), [(5.0, 300.0), (10.0, 100.0)])

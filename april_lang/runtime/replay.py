@@ -28,6 +28,7 @@ import numpy as np
 from april_lang.runtime.frames import trans
 from april_lang.runtime.plot import DISTANCES, FORCES, Run, motion_spans, read_trace, safety_stops
 from april_lang.runtime.trace import RunInfo
+from april_lang.runtime.trace_line import source_line
 
 DISPLAY_RATE = 50.0  # 3-D frames per second of run, at most
 PAGE = "replay_page"
@@ -75,6 +76,20 @@ def _source_lines(program: str) -> list[str]:
         return []
 
 
+def modules_of(rows: list[dict[str, str]]) -> list[str]:
+    """The user modules' files the trace's `line` cells name (FILE:LINE), in order of appearance."""
+    files = (source_line(row["line"])[0] for row in rows)
+    return list(dict.fromkeys(file for file in files if file is not None))
+
+
+def source_columns(cells: list[str], modules: list[str]) -> dict[str, list[int]]:
+    """The frames' `line` cells as two columns: the line number, and its file (0: the program,
+    k: modules[k - 1])."""
+    parts = [source_line(cell) for cell in cells]
+    index: dict[str | None, int] = {file: k for k, file in enumerate(modules, 1)}
+    return {"line": [line for _, line in parts], "file": [index.get(file, 0) for file, _ in parts]}
+
+
 def replay_data(rows: list[dict[str, str]], info: RunInfo) -> dict:
     """Everything the page shows, as one JSON-able dict."""
     run = Run.of(rows)
@@ -86,6 +101,7 @@ def replay_data(rows: list[dict[str, str]], info: RunInfo) -> dict:
     )
     force_world = np.einsum("kij,kj->ki", rotations, force[shown]) if shown.size else np.zeros((0, 3))
     spans = motion_spans(rows)
+    modules = modules_of(rows)
     motion_of_row = np.zeros(len(rows), int)
     for k, (_, first, last) in enumerate(spans):
         motion_of_row[first : last + 1] = k
@@ -96,7 +112,7 @@ def replay_data(rows: list[dict[str, str]], info: RunInfo) -> dict:
         "force": _floats(force_world.reshape(-1)),
         "ir": _floats(np.column_stack([run.columns[n][shown] for n in DISTANCES]).reshape(-1)),
         "motion": [int(m) for m in motion_of_row[shown]],
-        "line": [int(rows[k]["line"] or 0) for k in shown],
+        **source_columns([rows[k]["line"] for k in shown], modules),
     }
     curves = {
         n: _floats(run.columns[n]) for n in (*FORCES, *DISTANCES) if not np.all(np.isnan(run.columns[n]))
@@ -106,6 +122,7 @@ def replay_data(rows: list[dict[str, str]], info: RunInfo) -> dict:
         "period_ms": info.period_ms,
         "seed": info.seed,
         "source": _source_lines(info.program) if info.program else [],
+        "modules": [{"name": name, "source": _source_lines(name)} for name in modules],
         "scene": _scene(info),
         "tool_tip": np.asarray(info.tool_tip).reshape(-1).tolist(),
         "rows": len(rows),

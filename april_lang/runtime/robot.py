@@ -153,7 +153,8 @@ class Robot:
         self.trace = Trace(trace_path) if trace_path else None
         self._period_row: PeriodRow | None = None  # how the trace makes CompMove's rows (write_period_row)
         self.steps = 0
-        self.source_line = 0  # the caller sets the APRIL source line of each library call
+        # the caller sets the APRIL source line of each library call (FILE:LINE in a user module)
+        self.source_line: int | str = 0
         self.arm = backend.arm_model()  # the kinematics the arm obeys: motions are planned with it
         self.lower, self.upper = self.arm.lower, self.arm.upper
         self.force_reader = ForceReader(backend)

@@ -109,7 +109,7 @@ class Trace:
         ir: np.ndarray | None,
         us: float | None,
         motion: str,
-        line: int,
+        line: int | str,  # FILE:LINE in a user module
         status: str,
         q_deg: np.ndarray,
     ) -> None:

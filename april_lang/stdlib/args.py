@@ -92,7 +92,7 @@ RADIAN_TOLERANCE = 0.005  # an angle this close to a multiple of π/12 (15°) lo
 def warn(ctx: NativeContext, message: str) -> None:
     """A warning at the call being executed, once per call site (a loop warns once)."""
     seen = ctx.state.setdefault("args.warned", set())
-    key = (ctx.line, ctx.col, message)
+    key = (ctx.code_file() if ctx.code_file is not None else None, ctx.line, ctx.col, message)
     if key in seen:
         return
     seen.add(key)

@@ -87,6 +87,9 @@ class NativeContext:
     # before each native call so that traces can name the program line.
     line: int = 0
     col: int = 0
+    # The file of the APRIL code making the native call being executed, when it is a user
+    # module's (None: the program's); the VM sets it (vm.calling_file), asked only when needed.
+    code_file: Callable[[], str | None] | None = None
     # Per-module state of native modules (InOut's Done, Storage's heap, ...), by module name.
     state: dict[str, Any] = field(default_factory=dict)
     # The options of `april run` (driver.RunOptions: trace, plot, snapshot, gui, period_ms, seed,

@@ -93,9 +93,11 @@ SETPOINT_OF_SENSOR = {FORCE_SENSOR: "FORCE", PROX_SENSOR: "DISTANCES"}
 
 
 def robot(ctx: NativeContext):
-    """The session's runtime Robot, told which source line is running (for the trace)."""
+    """The session's runtime Robot, told which source line is running (for the trace): the line
+    number in the program, FILE:LINE in a user module (docs/contract.md, the trace's `line`)."""
     r = ctx.robot
-    r.source_line = ctx.line
+    file = ctx.code_file() if ctx.code_file is not None else None
+    r.source_line = ctx.line if file is None else f"{file}:{ctx.line}"
     return r
 
 

@@ -128,6 +128,7 @@ class Machine:
         self.parts: dict[int, list[Part]] = {}  # what each code became, for the program cache
         self.compiled = compiled or {}
         self.body_private = body_private_globals(prog) if 0 not in self.compiled else frozenset()
+        ctx.code_file = calling_file
         # --max-instructions: the instructions left to run (charged by generated code)
         self.max_instructions: int | None = getattr(ctx.options, "max_instructions", None)
         if self.max_instructions is not None:
@@ -236,6 +237,18 @@ def body_private_globals(prog: Program) -> frozenset[int]:
             if op in access:
                 (body if index == 0 and not op.startswith("REF") else shared).add(a)
     return frozenset(body - shared)
+
+
+def calling_file() -> str | None:
+    """The file of the innermost APRIL code on the stack (the caller of the native procedure that
+    asks) when it is a user module's; None when it is the program's (or none is running)."""
+    f: FrameType | None = sys._getframe(1)
+    while f is not None:
+        info = _loaded.get(f.f_code.co_filename)
+        if info is not None:
+            return info.file
+        f = f.f_back
+    return None
 
 
 def call_chain(tb: TracebackType | None, body_name: str) -> list[tuple[LoadedCode, Pos]]:

@@ -13,6 +13,7 @@ function floats(text) {
 const F = {
   t: floats(D.frames.t), q: floats(D.frames.q), pos: floats(D.frames.pos),
   force: floats(D.frames.force), ir: floats(D.frames.ir), motion: D.frames.motion, line: D.frames.line,
+  file: D.frames.file,
 };
 const C = {};
 for (const [name, text] of Object.entries(D.curves)) C[name] = floats(text);
@@ -280,12 +281,18 @@ const irTable = document.getElementById("irtable");
 irTable.innerHTML = IR_NAMES.map((n, i) =>
   `<tr><td><span class="key" style="background:${IR_COLOURS[i]}"></span>${n}</td><td id="ir${i}"></td></tr>`).join("");
 
-function showSource(line) {
-  if (!D.source.length) { sourceBox.textContent = line ? `line ${line}` : ""; return; }
-  const from = Math.max(1, line - 2), to = Math.min(D.source.length, line + 2);
+function sourceName(file) {
+  // file 0 is the program; k a user module, D.modules[k - 1] (the trace's line cell FILE:LINE)
+  return file ? D.modules[file - 1].name : "";
+}
+
+function showSource(line, file) {
+  const source = file ? D.modules[file - 1].source : D.source;
+  if (!source.length) { sourceBox.textContent = line ? `line ${line}` : ""; return; }
+  const from = Math.max(1, line - 2), to = Math.min(source.length, line + 2);
   const html = [];
   for (let n = from; n <= to; n++) {
-    const text = (D.source[n - 1] || "").replace(/&/g, "&amp;").replace(/</g, "&lt;");
+    const text = (source[n - 1] || "").replace(/&/g, "&amp;").replace(/</g, "&lt;");
     html.push(`<div class="${n === line ? "now" : ""}">${String(n).padStart(4)}  ${text}</div>`);
   }
   sourceBox.innerHTML = html.join("");
@@ -314,7 +321,7 @@ function state() {
     t: N ? F.t[k] : 0, frame: k, frames: N, rows: D.rows,
     tool: [tip.x * 1000, tip.y * 1000, tip.z * 1000],
     trace: N ? [F.pos[3 * k], F.pos[3 * k + 1], F.pos[3 * k + 2]] : null,
-    motion: N ? D.motions[F.motion[k]].name : "", line: N ? F.line[k] : 0,
+    motion: N ? D.motions[F.motion[k]].name : "", line: N ? F.line[k] : 0, file: N ? sourceName(F.file[k]) : "",
     force: N ? Array.from(F.force.subarray(3 * k, 3 * k + 3)) : null,
     ir: N ? Array.from(F.ir.subarray(6 * k, 6 * k + 6)) : null,
     webgl: renderer !== null, playing,
@@ -342,8 +349,9 @@ function update() {
   const row = Math.min(C.t.length - 1, lowerBound(C.t, F.t[k]));
   document.getElementById("forcetext").innerHTML = ["fx", "fy", "fz"].map((n, i) =>
     `<span class="key" style="background:${FORCE_COLOURS[i]}"></span>${n} ${C[n] ? C[n][row].toFixed(2) : "–"}`).join(" &nbsp; ");
-  document.getElementById("motion").textContent = `${D.motions[F.motion[k]].name} (source line ${F.line[k]})`;
-  showSource(F.line[k]);
+  const where = F.file[k] ? `${sourceName(F.file[k])} line` : "source line";
+  document.getElementById("motion").textContent = `${D.motions[F.motion[k]].name} (${where} ${F.line[k]})`;
+  showSource(F.line[k], F.file[k]);
   document.getElementById("clock").textContent = `t = ${F.t[k].toFixed(3)} s of ${T1.toFixed(2)} s`;
   document.getElementById("scrub").value = Math.round(((F.t[k] - T0) / Math.max(T1 - T0, 1e-9)) * 1000);
   forcePlot.draw(F.t[k]);
