@@ -76,13 +76,11 @@ class Shape:
 
 @dataclass(frozen=True)
 class Scene:
-    """What a robot and its cell look like, for pictures and plots (``scene()``): the
-    solids, the arm's standard-DH rows (d, a, alpha) and the IR sensors' frames relative
-    to the flange (each looking along its +Z), in IR_NAMES order."""
+    """What a robot and its cell look like, for pictures and plots (``scene()``): the solids.
+    The arm's kinematics that place the solids on DH frames are ``arm_model()``'s, and the IR
+    sensors' frames ``ir_frames()``'s: published once, there."""
 
     shapes: list[Shape]
-    dh: list[tuple[float, float, float]]
-    ir_frames: list[np.ndarray]
 
 
 @runtime_checkable

@@ -446,8 +446,7 @@ class SimCell:
             for box, material, colour in self._cell_boxes()
         ]
         shapes += _arm_shapes() + _tool_shapes(self.workcell.tools[self._tool.name])
-        dh = [(d, a, alpha) for d, a, alpha in P.MODEL.dh.tolist()]
-        return Scene(shapes, dh, [P.IR_FRAMES[name].copy() for name in IR_NAMES])
+        return Scene(shapes)
 
     def _cell_boxes(self) -> list:
         """The one place the cell's internals are read: its boxes with their materials and colours."""

@@ -107,6 +107,19 @@ def test_the_page_carries_the_run(runs) -> None:
     assert len(data["scene"]["dh"]) == 6 and len(data["scene"]["ir"]) == 6
 
 
+def test_the_page_draws_the_arm_and_sensors_the_backend_publishes(runs) -> None:
+    """One source for the arm's DH table and the IR frames: arm_model() and ir_frames() (the
+    scene has the solids only), the sensors in the trace's order."""
+    from sim import puma560
+    from sim.backend import Scene
+
+    data = page_data(runs["table1a"]["html"])
+    assert list(Scene.__dataclass_fields__) == ["shapes"]
+    assert np.allclose(data["scene"]["dh"], puma560.MODEL.dh)
+    ir = np.array(data["scene"]["ir"]).reshape(6, 4, 4)
+    assert np.allclose(ir, [puma560.IR_FRAMES[name] for name in ("RF", "LF", "RC", "LC", "RE", "LE")])
+
+
 def _long_trace(path: Path, seconds: float = 60.0, period: float = 0.001) -> int:
     """A trace of a long run at 1 ms, written as the runtime writes one (joints moving slowly)."""
     n = int(round(seconds / period))

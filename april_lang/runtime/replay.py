@@ -29,6 +29,7 @@ from april_lang.runtime.frames import trans
 from april_lang.runtime.plot import DISTANCES, FORCES, Run, motion_spans, read_trace, safety_stops
 from april_lang.runtime.trace import RunInfo
 from april_lang.runtime.trace_line import source_line
+from april_lang.runtime.values import IR_SENSORS
 
 DISPLAY_RATE = 50.0  # 3-D frames per second of run, at most
 PAGE = "replay_page"
@@ -61,11 +62,12 @@ def _scene(info: RunInfo) -> dict:
         }
         for s in scene.shapes
     ]  # fmt: skip
-    return {
-        "shapes": shapes,
-        "dh": [list(row) for row in scene.dh],
-        "ir": [np.asarray(f).reshape(-1).tolist() for f in scene.ir_frames],
-    }
+    # The arm and its IR sensors as the backend publishes them (arm_model(), ir_frames()), in the
+    # trace's order of the sensors (IR_SENSORS: the d_RF ... d_LE columns)
+    dh = [] if info.arm_dh is None else np.asarray(info.arm_dh).tolist()
+    frames = info.ir_frames
+    ir = [np.asarray(frames[name]).reshape(-1).tolist() for name in IR_SENSORS if name in frames]
+    return {"shapes": shapes, "dh": dh, "ir": ir}
 
 
 def _source_lines(program: str) -> list[str]:

@@ -512,7 +512,7 @@ class Robot:
         cell's geometry (when the backend can tell it)."""
         return RunInfo(
             self.program, self.period_ms, self.seed, self.backend.scene(),
-            self.backend.objects(), self.backend.equipped().tip,
+            self.backend.objects(), self.backend.equipped().tip, self.arm.dh, self.backend.ir_frames(),
         )  # fmt: skip
 
     # ================================================================ Robot: motions

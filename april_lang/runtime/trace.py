@@ -55,6 +55,8 @@ class RunInfo:
     scene: Any = None
     objects: dict[str, np.ndarray] = field(default_factory=dict)  # 4×4 in the world, m
     tool_tip: np.ndarray = field(default_factory=lambda: np.eye(4))  # the held tool's tip on the flange, m
+    arm_dh: np.ndarray | None = None  # the arm model's standard-DH rows (d, a, alpha), m and rad
+    ir_frames: dict[str, np.ndarray] = field(default_factory=dict)  # the IR sensors' on the flange, m
 
 
 COLUMNS = (
