@@ -66,7 +66,7 @@ def plain_run(argv: list[str]) -> argparse.Namespace | None:
     if argv == ["repl"]:
         defaults: dict[str, object] = {
             "command": "repl", "gui": False, "period": 28, "seed": 0, "max_steps": None, "cell": None,
-            "includes": [],
+            "includes": [], "max_instructions": None,
         }  # fmt: skip
         return PlainArgs(defaults)  # type: ignore[return-value]
     if len(argv) != 2 or argv[0] != "run" or argv[1].startswith("-"):
