@@ -134,7 +134,7 @@ class Trace:
         ir: np.ndarray | None,
         us: float | None,
         motion: str,
-        line: int,
+        line: int | str,
         maker: PeriodRow,
     ) -> None:
         """A CompMove's period row, kept as its readings (the flange in m, the raw reading, the
@@ -161,7 +161,14 @@ class Trace:
         return i
 
     def _put_cells(
-        self, i: int, maker: PeriodRow | None, motion: str, line: int, status: str, ir: Any, us: float | None
+        self,
+        i: int,
+        maker: PeriodRow | None,
+        motion: str,
+        line: int | str,
+        status: str,
+        ir: Any,
+        us: float | None,
     ) -> None:
         if ir is not None:
             self.block.ir[i] = ir

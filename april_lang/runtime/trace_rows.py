@@ -70,7 +70,7 @@ class Cells(NamedTuple):
 
     maker: PeriodRow | None  # a period row's maker; None: a made row
     motion: str
-    line: int
+    line: int | str  # FILE:LINE in a user module
     status: str
     setpoint: str  # the twelve setpoint cells and the controlled cell, one string
     stop: str
