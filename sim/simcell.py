@@ -237,11 +237,11 @@ class SimCell:
 
     # ---------------------------------------------------------- arm state
     def joint_positions(self) -> np.ndarray:
-        states = pb.getJointStates(self.arm, self.joints, physicsClientId=self.client)
+        states = pb.getJointStates(self.arm, self.joints, self.client)  # (by position: read every period)
         return np.array([s[0] for s in states])
 
     def joint_velocities(self) -> np.ndarray:
-        states = pb.getJointStates(self.arm, self.joints, physicsClientId=self.client)
+        states = pb.getJointStates(self.arm, self.joints, self.client)
         return np.array([s[1] for s in states])
 
     def velocity_limits(self) -> np.ndarray:
