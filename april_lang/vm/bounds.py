@@ -25,6 +25,7 @@ class FlowBounds(Emitter):
     edge_facts: dict[int, dict[str, tuple[int, int]]]
     flow_preds: dict[int, list[int]]
     stores: dict[int, set[str]]
+    counters: dict[int, tuple[str, tuple[int, int]]]
 
     def variable_of(self, op: str, a: int) -> str | None:
         """The host local an instruction loads or stores, when it is one no other code can touch."""
