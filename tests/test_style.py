@@ -14,3 +14,9 @@ def test_ruff_check_passes_on_the_whole_tree():
         [sys.executable, "-m", "ruff", "check", "--no-cache", "."], cwd=ROOT, capture_output=True, text=True
     )
     assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_mypy_passes_on_april_lang_and_sim():
+    """The types hold (pyproject.toml's [tool.mypy]); run here so that the suite catches what CI would."""
+    result = subprocess.run([sys.executable, "-m", "mypy"], cwd=ROOT, capture_output=True, text=True)
+    assert result.returncode == 0, result.stdout + result.stderr
