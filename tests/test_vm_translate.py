@@ -513,3 +513,16 @@ def test_for_loops_as_host_for_loops_leave_the_counter_as_the_while_did():
         assert run_source(FOR_LOOPS, "t.mod").stdout == r.stdout
     finally:
         monkeypatch.undo()
+
+
+def test_a_library_procedure_cannot_change_an_arrays_length():
+    """HIGH is taken once on entry and the bounds of indices rely on the longest array the program
+    makes: a VAR array given to a library procedure keeps its length."""
+    from april_lang.vm.support import ListRef, VMFault
+
+    a = [1, 2]
+    ListRef(a).set([3, 4])
+    assert a == [3, 4]
+    with pytest.raises(VMFault, match="3 elements for an array of 2"):
+        ListRef(a).set([5, 6, 7])
+    assert a == [3, 4]

@@ -206,4 +206,7 @@ class ListRef:
         return self.a
 
     def set(self, value: list) -> None:
+        # an array keeps its length: HIGH taken on entry and the translation's bounds rely on it
+        if len(value) != len(self.a):
+            raise VMFault(f"a library procedure gave {len(value)} elements for an array of {len(self.a)}")
         self.a[:] = value
