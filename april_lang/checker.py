@@ -1064,6 +1064,11 @@ class Checker:
         return t
 
     def _expr(self, e: A.Expr) -> T.Type:
+        # (the commonest kinds first: names and selectors, operators)
+        if isinstance(e, _DESIGNATORS):
+            return self.designator(e)
+        if isinstance(e, A.Binary):
+            return self.binary(e)
         if isinstance(e, A.IntLit):
             if abs(e.value) > MAX_WHOLE:
                 self.error(e.pos, "the whole number is too large (the limit is 2^64 - 1)")
@@ -1079,14 +1084,10 @@ class Checker:
         if isinstance(e, A.StringLit):
             e.const_value = e.value
             return T.StringType("", len(e.value))
-        if isinstance(e, A.Name | A.Field | A.Index | A.Deref):
-            return self.designator(e)
         if isinstance(e, A.Call):
             return self.call(e, e.func, e.args, want_value=True)
         if isinstance(e, A.Unary):
             return self.unary(e)
-        if isinstance(e, A.Binary):
-            return self.binary(e)
         if isinstance(e, A.SetLit):
             return self.set_lit(e)
         self.error(e.pos, "expression expected")
@@ -1792,6 +1793,9 @@ class Checker:
 
 
 # ------------------------------------------------------------ helpers
+
+
+_DESIGNATORS = (A.Name, A.Field, A.Index, A.Deref)
 
 
 def type_of(sym: Symbol) -> T.Type:

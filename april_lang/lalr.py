@@ -34,9 +34,7 @@ class Token(str):
     start_pos: int
     line: int
     column: int
-    end_line: int
-    end_column: int
-    end_pos: int
+    end_pos: int  # (lark's end_line and end_column are not kept: nothing reads them)
 
     def __new__(
         cls,
@@ -45,21 +43,19 @@ class Token(str):
         start_pos: int = 0,
         line: int = 1,
         column: int = 1,
-        end_line: int = 1,
-        end_column: int = 1,
         end_pos: int = 0,
     ) -> Token:
         token = super().__new__(cls, value)
         token.type = kind
         token.start_pos, token.line, token.column = start_pos, line, column
-        token.end_line, token.end_column, token.end_pos = end_line, end_column, end_pos
+        token.end_pos = end_pos
         return token
 
     @classmethod
     def new_borrow_pos(cls, kind: str, value: str, borrow: Token) -> Token:
         """A token of another kind and text at the place of ``borrow``."""
         b = borrow
-        return cls(kind, value, b.start_pos, b.line, b.column, b.end_line, b.end_column, b.end_pos)
+        return cls(kind, value, b.start_pos, b.line, b.column, b.end_pos)
 
     def __repr__(self) -> str:
         return f"Token({self.type!r}, {str(self)!r})"
@@ -151,7 +147,7 @@ class Lexer:
             retyped = self.retype.get(kind)
             if retyped is not None:
                 kind = retyped.get(value, kind)
-            token = Token(kind, value, start, line, column, state.line, state.column, state.pos)
+            token = Token(kind, value, start, line, column, state.pos)
             state.last_token = token
             return token
         return None
@@ -303,9 +299,11 @@ class Parser:
         match, ignore, newlines = lexer.scanner.match, lexer.ignore, lexer.newlines
         retype = lexer.retype
         states, values = state.state_stack, state.value_stack
-        actions, steps = self.table.actions, self.table.steps
+        actions = self.table.actions
+        reductions = self.table.steps[::-1]  # reductions[action] (action < 0) is the rule's step
         new_token = str.__new__
         token = last_token
+        top = states[-1] if states else 0  # states[-1], kept in a local
         try:
             while pos < size:
                 found = match(text, pos)
@@ -314,33 +312,38 @@ class Parser:
                 kind = found.lastgroup
                 assert kind is not None  # every alternative of the scanner is a named group
                 start, pos = pos, found.end()
+                if kind in ignore:
+                    if kind in newlines:
+                        count = text.count("\n", start, pos)
+                        if count:
+                            line += count
+                            line_start = text.rindex("\n", start, pos) + 1
+                    continue
                 token_line, column = line, start - line_start + 1
                 if kind in newlines:
                     count = text.count("\n", start, pos)
                     if count:
                         line += count
                         line_start = text.rindex("\n", start, pos) + 1
-                if kind in ignore:
-                    continue
                 value = text[start:pos]
                 retyped = retype.get(kind)
                 if retyped is not None:
                     kind = retyped.get(value, kind)
                 token = new_token(Token, value)
-                token.type, token.start_pos, token.line, token.column = kind, start, token_line, column
-                token.end_line, token.end_column, token.end_pos = line, pos - line_start + 1, pos
+                token.type, token.start_pos, token.end_pos = kind, start, pos
+                token.line, token.column = token_line, column
                 while True:  # the automaton: reductions, then the shift of the token
-                    row = actions[states[-1]]
-                    action = row.get(kind)
+                    action = actions[top].get(kind)
                     if action is None:
-                        raise UnexpectedToken(token, {s for s in row if s.isupper()})
+                        raise UnexpectedToken(token, {s for s in actions[top] if s.isupper()})
                     if action >= 0:
                         states.append(action)
                         values.append(token)
+                        top = action
                         break
-                    popped, origin, build = steps[-action - 1]
+                    popped, origin, build = reductions[action]
                     if build is None:  # a ?rule of one child: the child is the value
-                        states[-1] = actions[states[-2]][origin]
+                        top = states[-1] = actions[states[-2]][origin]
                         continue
                     if popped:
                         children = values[-popped:]
@@ -349,7 +352,8 @@ class Parser:
                     else:
                         children = []
                     values.append(build(children))
-                    states.append(actions[states[-1]][origin])
+                    top = actions[states[-1]][origin]
+                    states.append(top)
         except UnexpectedInput as error:
             lexing.pos, lexing.line, lexing.line_start, lexing.last_token = pos, line, line_start, token
             error.parser = Resumable(self, state, thread)
@@ -408,7 +412,7 @@ def step_builder(rule: tuple, builder: Any) -> Callable[[list], Any] | None:
     if size == 1 and expand1 and not nones and include in (None, ((0, False, 0),)):
         return None
     if include is not None and any(spliced for _index, spliced, _placeholders in include):
-        return rule_builder(rule, builder)
+        return _splicing(rule, builder)
     method = getattr(builder, name, None) if name is not None else None
     if include is None:
         picks = list(range(size))
@@ -423,6 +427,51 @@ def step_builder(rule: tuple, builder: Any) -> Callable[[list], Any] | None:
     if method is None:
         return _picked_list(picks, padded)
     return _called(method, picks, padded, size)
+
+
+def _splicing(rule: tuple, builder: Any) -> Callable[[list], Any]:
+    """rule_builder's build for a rule that splices a _rule's children, the first of them kept
+    in the list the _rule made rather than copied: a repetition, `_x: _x ";" item`, builds its
+    list by one append per item (a copy per item would be quadratic: a module body of 10,000
+    statements). That list is the _rule's own, made by its reduction, which only this
+    reduction reads."""
+    include = rule[4]
+    first, spliced, placeholders = include[0]
+    if not spliced or placeholders:
+        return rule_builder(rule, builder)
+    rest = include[1:]
+
+    def build(children: list) -> Any:
+        kept = children[first]
+        for index, splice, before in rest:
+            if before:
+                kept += [None] * before
+            if splice:
+                kept += children[index]
+            else:
+                kept.append(children[index])
+        return finish(kept)
+
+    finish = _finisher(rule, builder)
+    return build
+
+
+def _finisher(rule: tuple, builder: Any) -> Callable[[list], Any]:
+    """The end of rule_builder's build: the nones added, then the ?rule's one child, the
+    _rule's list or the builder's method."""
+    _origin, _size, name, expand1, _include, nones = rule
+    method = getattr(builder, name, None) if name is not None else None
+
+    def finish(kept: list) -> Any:
+        if nones:
+            kept += [None] * nones
+        if expand1 and len(kept) == 1:
+            return kept[0]
+        if method is None:
+            return kept
+        return method(*kept)
+
+    return finish
 
 
 def _picked_one(pick: int, padded: bool) -> Callable[[list], Any]:

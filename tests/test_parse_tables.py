@@ -176,3 +176,14 @@ def test_the_parse_loops_reductions_build_what_the_rules_say():
             assert size == 1 and expected == children[0], rule
         else:
             assert step(list(children)) == expected, rule
+
+
+def test_a_repetition_extends_its_list_in_place():
+    """`_x: _x ";" item` (lark's expansion of `(";" item)*`) appends to the list its first child
+    is, rather than copying it: a copy per item made a body of n statements cost n² (the list is
+    the repetition's own, made by its previous reduction)."""
+    repeats = ((0, True, 0), (2, True, 0))  # the list so far, ";" dropped, the item's (spliced)
+    (rule,) = [r for r in tables.RULES if r[0].startswith("__stmt_seq_star") and r[4] == repeats]
+    made, statement = ["s1", "s2"], ["s3"]
+    assert lalr.step_builder(rule, Recorder())([made, ";", statement]) is made
+    assert made == ["s1", "s2", "s3"]
