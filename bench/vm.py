@@ -6,7 +6,8 @@ plain Python (bench/vm/NAME.py, the same algorithm), timed in the same run, best
 Prints, per program, two measurements and their ratios april/CPython:
   - whole process: the wall time of `april run NAME.april` against `python NAME.py` (the same
     interpreter that runs april, so the ratio measures april, not a Python version); start-up
-    (imports, parse, check, compile) is in it;
+    (imports, parse, check, compile) is in it: the best of the runs takes the compile from a
+    fresh program cache that the first run fills, or with --cold compiles every time;
   - VM execution: in this process, the time of running the loaded program (Machine.run, after the
     translation) against exec of the twin's compiled code: what the VM itself costs.
 then the geometric means against the bar (<= 1.5x), and start-up: the wall time of `april run
@@ -22,6 +23,7 @@ import argparse
 import contextlib
 import io
 import math
+import os
 import shutil
 import subprocess
 import sys
@@ -39,10 +41,14 @@ def april_command() -> list[str]:
     return [sys.executable, "-m", "april_lang", "run"]
 
 
+# the environment of the whole processes: set in main() (the program cache's folder, or none)
+ENV = dict(os.environ)
+
+
 def timed(cmd: list[str], cwd: Path = REPO) -> tuple[float, str]:
     """Wall time of one whole process and what it printed; a failure stops the benchmark."""
     start = time.perf_counter()
-    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd)
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=cwd, env=ENV)
     elapsed = time.perf_counter() - start
     if proc.returncode != 0:
         raise SystemExit(f"{' '.join(cmd)} failed with status {proc.returncode}:\n{proc.stderr}")
@@ -163,19 +169,27 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--phases", action="store_true", help="only the time of each phase, in one process")
+    parser.add_argument("--cold", action="store_true", help="april compiles every run (no program cache)")
     parser.add_argument("names", nargs="*", help="programs of bench/vm (default: all)")
     args = parser.parse_args()
     names = args.names or sorted(p.stem for p in SUITE.glob("*.april"))
     if args.phases:
         phases(names, args.repeat)
         return
-    whole, execution = compute_suite(names, args.repeat)
-    print()
-    for what, ratios in (("whole process", whole), ("VM execution", execution)):
-        mean = geometric_mean(ratios)
-        verdict = "meets" if mean <= BAR else "MISSES"
-        print(f"geometric mean april/CPython, {what}: {mean:.2f}x ({verdict} the bar of {BAR}x)")
-    startup(args.repeat)
+    with tempfile.TemporaryDirectory() as cache:
+        if args.cold:
+            ENV["APRIL_NO_CACHE"] = "1"
+            print("whole processes: april compiles every run (APRIL_NO_CACHE=1)")
+        else:
+            ENV["APRIL_CACHE_DIR"] = cache
+            print("whole processes: the first run fills a fresh program cache, the best is a warm run")
+        whole, execution = compute_suite(names, args.repeat)
+        print()
+        for what, ratios in (("whole process", whole), ("VM execution", execution)):
+            mean = geometric_mean(ratios)
+            verdict = "meets" if mean <= BAR else "MISSES"
+            print(f"geometric mean april/CPython, {what}: {mean:.2f}x ({verdict} the bar of {BAR}x)")
+        startup(args.repeat)
 
 
 if __name__ == "__main__":

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import re
 
-from april_lang.ast import Pos
+from april_lang.position import Pos
 from april_lang.vm.emitter import HOST_LOCAL, TEMP, UNKNOWN, Emitter, Pending
 from april_lang.vm.support import RANGES
 

@@ -12,10 +12,10 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
 
-from april_lang.ast import Pos
 from april_lang.chunk import Code, Program
+from april_lang.position import Pos
+from april_lang.record import record
 from april_lang.vm.support import is_flat
 
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
@@ -108,7 +108,7 @@ def fixed_enclosing_aggregates(prog: Program, code: Code) -> set[tuple[int, int]
     return out
 
 
-@dataclass
+@record
 class Pending:
     """The overflow checks of a chain of whole-number operations, held back so that the test of the
     index (or subrange) the chain's result goes into can stand for them: ``t1 = r - c; t2 = t1 + 9``
