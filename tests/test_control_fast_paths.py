@@ -60,8 +60,7 @@ def test_force_window_gives_the_angles_and_sizes_force_by_force(length):
         f = [rng.gauss(0.0, 2.0), rng.gauss(0.0, 0.5), rng.gauss(5.0, 1.0)]
         forces.append(f)
         window.push(f)
-        fs, fz = window.projections(along, axis)
-        assert list(map(math.atan2, fs.tolist(), fz.tolist())) == [_angle(f, along, axis) for f in forces]
+        assert window.angles(along, axis) == [_angle(f, along, axis) for f in forces]
         assert window.sizes() == [math.sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]) for f in forces]
         if k == 2 * length:
             forces.clear()
@@ -92,29 +91,19 @@ def plain_steady_tilt(tracker: SurfaceTracker, along, axis, stiffness):
     return math.atan2(-dz, ds), sum(angles) / len(angles)
 
 
-@pytest.mark.parametrize("rough", ["numpy", "worst"])
 @pytest.mark.parametrize("stiffness", [None, 40.0])
-def test_the_steadiness_test_decides_as_the_exact_angles_do(stiffness, rough, monkeypatch):
-    """steady_tilt tests the spread on numpy's angles and looks at the exact ones only near the
-    bound: the same verdicts and numbers as the plain pass, windows near the bound included (the
-    force's lean swept through STEADY_ANGLE, some windows spreading by it to the last bit);
-    "worst": rough angles as far off as ROUGH_ANGLE allows, each way."""
-    if rough == "worst":
-        signs = np.random.default_rng(9)
-
-        def worst(y: np.ndarray, x: np.ndarray) -> np.ndarray:
-            exact = np.array(list(map(math.atan2, y.tolist(), x.tolist())))
-            return exact + contact_estimate.ROUGH_ANGLE * signs.choice([-1.0, 1.0], len(y))
-
-        monkeypatch.setattr(contact_estimate.np, "arctan2", worst)
+def test_the_steady_tilt_is_the_plain_pass(stiffness):
+    """steady_tilt's pass over the ForceWindow gives the plain pass's verdicts and numbers, period by
+    period, windows near the bound included (the force's lean swept through STEADY_ANGLE, some
+    windows spreading by it to the last bit)."""
     period = 0.004
     tracker = SurfaceTracker(period)
     rng = random.Random(7 if stiffness is None else 8)
     along, axis = [0.6, 0.0, -0.8], [0.8, 0.0, 0.6]
     kinds, near = set(), 0
     for k in range(1200):
-        # the lean swings with an amplitude that sweeps through the bound, and now and then
-        # a window is made to spread by exactly STEADY_ANGLE between its first and last force
+        # the lean swings with an amplitude that steps across the bound, and now and then a
+        # window is made to spread by exactly STEADY_ANGLE (its last force that far from its least)
         spread = contact_estimate.STEADY_ANGLE * (0.6, 0.98, 1.3)[k // 150 % 3]
         lean = 0.2 + 0.5 * spread * math.sin(k * 0.7) + rng.gauss(0.0, 1e-4)
         if k % 150 == 100:
@@ -132,14 +121,6 @@ def test_the_steadiness_test_decides_as_the_exact_angles_do(stiffness, rough, mo
         assert got == plain_steady_tilt(tracker, along, axis, stiffness)
         kinds.add(got is None)
     assert kinds == {True, False} and near > 0
-
-
-def test_numpys_angles_are_within_the_rough_bound():
-    """The steadiness test's premise: numpy's arctan2 is within ROUGH_ANGLE / 1000 of math.atan2."""
-    rng = np.random.default_rng(6)
-    fs, fz = rng.normal(size=100_000) * 3.0, rng.normal(size=100_000) * 3.0 + 2.0
-    exact = np.array(list(map(math.atan2, fs.tolist(), fz.tolist())))
-    assert np.max(np.abs(np.arctan2(fs, fz) - exact)) < contact_estimate.ROUGH_ANGLE / 1000
 
 
 def test_the_force_sensor_draws_its_noise_as_one_draw_per_read_would():

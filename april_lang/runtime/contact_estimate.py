@@ -33,10 +33,6 @@ MIN_PATH = 1.0  # mm the path must run along the surface for its tilt to count
 FRICTION_TIME = 0.3  # s of steady sliding the friction angle is learnt over before it is used
 STEADY_ANGLE = math.radians(3.0)  # the force's angle over the path must stay within this ...
 STEADY_FORCE = 0.15  # ... and its size within this fraction of its mean
-# numpy's arctan2 (vectorized: its own polynomial, not the C library's) is within a few units in
-# the last place of math.atan2, 1e-15 rad at most; this bound is a million times that
-# (tests/test_control_fast_paths.py holds numpy to 1e-12)
-ROUGH_ANGLE = 1e-9  # rad
 
 
 class StiffnessEstimate:
@@ -126,6 +122,7 @@ class SurfaceTracker:
         along = [tx / t, ty / t, tz / t]
         self.path.append((position, force))
         self.forces.push(force)
+        angle = _angle(force, along, axis)
         steady = self.steady_tilt(along, axis, stiffness)
         if steady is not None:  # β: the running mean of (force angle − path angle) over steady stretches
             tilt, mean = steady
@@ -136,7 +133,7 @@ class SurfaceTracker:
         # unfiltered: the sensor's 0.07 N steps turn the angle by a degree, which wiggles the
         # force by about ±0.5 N at 20 mm/s; filtering over even two periods at 28 ms costs more
         # at a convex corner (the tool lifts off before the filtered normal turns)
-        theta = _angle(force, along, axis) - self.beta
+        theta = angle - self.beta
         c, si = math.cos(theta), math.sin(theta)
         return [c * axis[0] + si * along[0], c * axis[1] + si * along[1], c * axis[2] + si * along[2]]
 
@@ -154,12 +151,8 @@ class SurfaceTracker:
         dz = d[0] * axis[0] + d[1] * axis[1] + d[2] * axis[2]
         if ds < MIN_PATH:
             return None
-        fs, fz = self.forces.projections(along, axis)
-        # the steadiness test on numpy's angles, which are within ROUGH_ANGLE of the exact ones:
-        # the exact angles' spread is looked at only when the rough one is that near the bound
-        rough = np.arctan2(fs, fz)
-        spread = float(rough.max() - rough.min())
-        if spread > STEADY_ANGLE + 2 * ROUGH_ANGLE:
+        angles = self.forces.angles(along, axis)
+        if max(angles) - min(angles) > STEADY_ANGLE:
             return None
         if stiffness is None:
             sizes = self.forces.sizes()
@@ -169,9 +162,6 @@ class SurfaceTracker:
             push0 = f0[0] * axis[0] + f0[1] * axis[1] + f0[2] * axis[2]
             push1 = f1[0] * axis[0] + f1[1] * axis[1] + f1[2] * axis[2]
             dz -= (push1 - push0) / stiffness
-        angles = list(map(math.atan2, fs.tolist(), fz.tolist()))  # _angle of each force, oldest first
-        if spread >= STEADY_ANGLE - 2 * ROUGH_ANGLE and max(angles) - min(angles) > STEADY_ANGLE:
-            return None
         return math.atan2(-dz, ds), sum(angles) / len(angles)  # tilt > 0: the surface rising toward −axis
 
 
@@ -180,8 +170,8 @@ class ForceWindow:
     tracker's pass over all of them every period (300 forces at 1 ms): each force is written
     twice, at its slot and `length` further on, so that the window is always one slice. The
     passes give the same numbers as _angle and math.sqrt force by force: numpy's elementwise
-    products and sums round as Python's do, taken in the same order (the angles themselves are
-    the math module's atan2: numpy's own may differ in the last bit, and Fig. 4a's settle shows it)."""
+    products and sums round as Python's do, taken in the same order, and the angles are the
+    math module's atan2 (numpy's own may differ in the last bit, and Fig. 4a's settle shows it)."""
 
     def __init__(self, length: int) -> None:
         self.length = length
@@ -202,12 +192,13 @@ class ForceWindow:
         start = self.count % self.length
         return self.buffer[:, start : start + self.length]
 
-    def projections(self, along: list[float], axis: list[float]) -> tuple[np.ndarray, np.ndarray]:
-        """f·along and f·axis of every force of the window, oldest first, each summed as _angle
-        sums it, (x + y) + z."""
+    def angles(self, along: list[float], axis: list[float]) -> list[float]:
+        """_angle of every force of the window, oldest first."""
         f0, f1, f2 = self.window()
         (s0, s1, s2), (z0, z1, z2) = along, axis
-        return f0 * s0 + f1 * s1 + f2 * s2, f0 * z0 + f1 * z1 + f2 * z2
+        fs = f0 * s0 + f1 * s1 + f2 * s2
+        fz = f0 * z0 + f1 * z1 + f2 * z2
+        return list(map(math.atan2, fs.tolist(), fz.tolist()))
 
     def sizes(self) -> list[float]:
         """|f| of every force of the window, oldest first."""
