@@ -107,6 +107,19 @@ def test_a_batch_sent_again_after_a_ctrl_c_is_written_once(tmp_path, in_process)
     assert lines_of(path) == [HEADER.strip()] + expected
 
 
+def test_the_writer_process_runs_this_april_lang_whatever_the_current_folder(tmp_path, monkeypatch):
+    """Another april_lang in the current folder (a checkout) is not the writer's."""
+    (tmp_path / "april_lang").mkdir()
+    (tmp_path / "april_lang" / "__init__.py").write_text("raise ImportError('not this one')\n")
+    monkeypatch.chdir(tmp_path)
+    path = tmp_path / "t.csv"
+    trace = force_trace(path, 0)
+    expected = made_rows(trace, 3 * ROWS_PER_WRITE)
+    assert isinstance(trace.writer, WriterProcess)
+    trace.close()
+    assert lines_of(path) == [HEADER.strip()] + expected
+
+
 class Faulty:
     """A maker the writer process cannot even unpickle (this test module is not its to import)."""
 

@@ -187,6 +187,7 @@ class CompMove:
         ir = us = None
         interrupt = robot.interrupt
         line_cap, tip = self.approach_cap()
+        write_row = robot.period_row_writer("CompMove")  # the trace's, None without one
         while True:
             if interrupt.is_set() or robot.max_steps is not None:  # the checks' cheap test first
                 robot.period_checks("CompMove")
@@ -195,8 +196,8 @@ class CompMove:
             if with_prox:
                 ir, us = robot.sample_prox()
             q = joints()
-            if robot.trace is not None:
-                robot.write_period_row("CompMove", flange_m, raw, q, ir, us)
+            if write_row is not None:
+                write_row(flange_m, raw, q, ir, us)
             rows = flange_m.tolist()
             self.accel = self.mean_acceleration()
             out = matrix.dot(np.array(raw.tolist() + self.period_inputs(rows))).tolist()

@@ -12,7 +12,7 @@ Every motion runs as a sequence of control periods (``period_ms``, 1..28; defaul
     end_period:   the backend steps one period.
 
 CompMove runs the same steps in its own loop (compmove.py: its readings folded with its law,
-without a Sample), through period_checks, write_period_row and check_force.
+without a Sample), through period_checks, period_row_writer and check_force.
 
 Safety stops (OverForce, ContactLost, OutOfReach, JointLimit) leave the arm held and
 still (an OverForce after backing off until the load is relieved: docs/safety.md); with
@@ -151,7 +151,6 @@ class Robot:
         if drawn and not trace_path:  # drawn from a trace, kept beside them
             self._plot_temp = trace_path = outfile.temporary_for(drawn, ".csv")
         self.trace = Trace(trace_path) if trace_path else None
-        self._period_row: PeriodRow | None = None  # how the trace makes CompMove's rows (write_period_row)
         self.steps = 0
         # the caller sets the APRIL source line of each library call (FILE:LINE in a user module)
         self.source_line: int | str = 0
@@ -267,23 +266,22 @@ class Robot:
         u = self.backend.read_ultrasound()
         return ir, NO_ECHO if u is None else u * 1000.0
 
-    def write_period_row(
-        self,
-        name: str,
-        flange_m: np.ndarray,
-        raw: np.ndarray,
-        q: np.ndarray,
-        ir: np.ndarray | None,
-        us: float | None,
-    ) -> None:
-        """The trace row of a period whose motion read the backend itself (CompMove's loop),
-        kept as those readings: the trace makes its cells of them as write_row makes a row's
-        (PeriodRow, made again when the motion, the tare or the tool changed)."""
-        assert self.trace is not None
-        maker = self._period_row
-        if maker is None or not maker.made_for(self.motion, self.force_reader):
-            maker = self._period_row = PeriodRow(self.motion, self.force_reader)
-        self.trace.period_row(self.backend.time(), flange_m, raw, q, ir, us, name, self.source_line, maker)
+    def period_row_writer(self, name: str) -> Callable[..., None] | None:
+        """How a motion that reads the backend itself (CompMove's loop) writes its period rows:
+        write(flange_m, raw, q, ir, us), the readings kept as they are; the trace makes their
+        cells as write_row makes a row's (PeriodRow, of the motion, the tare and the tool as they
+        are now: the loop changes none of them). None without a trace."""
+        if self.trace is None:
+            return None
+        maker = PeriodRow(self.motion, self.force_reader)
+        time, period_row = self.backend.time, self.trace.period_row
+
+        def write(
+            flange_m: np.ndarray, raw: np.ndarray, q: np.ndarray, ir: np.ndarray | None, us: float | None
+        ) -> None:
+            period_row(time(), flange_m, raw, q, ir, us, name, self.source_line, maker)
+
+        return write
 
     def wrench_to(self, frame_in_flange: np.ndarray) -> np.ndarray:
         """cMs: the 6×6 taking a sensor-frame wrench to a frame fixed to the flange (mm)."""

@@ -4,7 +4,7 @@ A row is kept in arrays made once (RowBlock), as one of two kinds:
 
 * a period row of a CompMove: the loop's own readings (the flange pose in m, the raw wrench
   reading, the joints in rad) with the PeriodRow that makes the row's pose, wrench and joint
-  angles of them: the very code Robot.write_period_row ran per period, run later, where the
+  angles of them: the very code that ran per period (Robot.period_row_writer), run later, where the
   rows are written (in the trace's writer process when there is one);
 * a made row: its pose, wrench and joint angles already worked out (Robot.write_row).
 
@@ -42,19 +42,12 @@ class PeriodRow:
     does not reach rows kept before it; picklable, without the reader's backend)."""
 
     def __init__(self, motion: Any, reader: Any):
-        self.motion, self.bias, self.tool = motion, reader.bias, reader.tool  # what it was made for
         self.key = next(_KEYS)  # how a writer process knows it once it was sent
         self.frame = motion.frame.copy()
         self.cms = motion.cms.copy()
         self.reader = copy.copy(reader)
         self.reader.backend = None
         self.reader.bias = reader.bias.copy()
-
-    def made_for(self, motion: Any, reader: Any) -> bool:
-        return motion is self.motion and reader.bias is self.bias and reader.tool is self.tool
-
-    def __getstate__(self) -> dict:
-        return {"key": self.key, "frame": self.frame, "cms": self.cms, "reader": self.reader}
 
     def numbers(self, flange_m: np.ndarray, raw: np.ndarray, q: np.ndarray) -> tuple[tuple, list, list]:
         """(pose, wrench, joints in degrees) of the row, as Robot.write_row makes them."""

@@ -118,7 +118,8 @@ class WriterProcess:
         env = dict(os.environ)
         env["PYTHONPATH"] = os.pathsep.join(p for p in (package_root, env.get("PYTHONPATH")) if p)
         self.process = subprocess.Popen(
-            [sys.executable, "-m", "april_lang.runtime.trace_writer"],
+            # -P: not the current folder first on its path, where another april_lang may be
+            [sys.executable, "-P", "-m", "april_lang.runtime.trace_writer"],
             stdin=subprocess.PIPE,
             stdout=subprocess.PIPE,
             env=env,
@@ -200,24 +201,33 @@ HELD_SIGNALS = {getattr(signal, name) for name in HELD if hasattr(signal, name)}
 
 
 def _send(fd: int, message: object) -> None:
-    """One message, whole: the signals whose handlers raise wait while it is written (a write
-    to a full pipe broken off by one would leave half a message)."""
-    data = pickle.dumps(message, protocol=pickle.HIGHEST_PROTOCOL)
-    view = memoryview(struct.pack("<Q", len(data)) + data)
+    """One message, whole: its parts' count and sizes, the pickle, the arrays' bytes as they are
+    (out of band: not copied into the pickle). The signals whose handlers raise wait while it is
+    written (a write to a full pipe broken off by one would leave half a message)."""
+    buffers: list[pickle.PickleBuffer] = []
+    data = pickle.dumps(message, protocol=5, buffer_callback=buffers.append)
+    parts = [memoryview(data), *(b.raw() for b in buffers)]
+    parts.insert(0, memoryview(struct.pack(f"<{len(parts) + 1}Q", len(parts), *(p.nbytes for p in parts))))
     hold = hasattr(signal, "pthread_sigmask")
     try:
         if hold:
             signal.pthread_sigmask(signal.SIG_BLOCK, HELD_SIGNALS)
-        while view:
-            view = view[os.write(fd, view) :]
+        while parts:
+            written = os.writev(fd, parts)
+            while parts and written >= parts[0].nbytes:
+                written -= parts.pop(0).nbytes
+            if parts:
+                parts[0] = parts[0][written:]
     finally:  # (unblocked whatever came: a handler may raise as soon as the block returns)
         if hold:
             signal.pthread_sigmask(signal.SIG_UNBLOCK, HELD_SIGNALS)
 
 
 def _receive(fd: int) -> Any:
-    (size,) = struct.unpack("<Q", _read_exactly(fd, 8))
-    return pickle.loads(_read_exactly(fd, size))
+    (count,) = struct.unpack("<Q", _read_exactly(fd, 8))
+    sizes = struct.unpack(f"<{count}Q", _read_exactly(fd, 8 * count))
+    data, *buffers = [_read_exactly(fd, size) for size in sizes]
+    return pickle.loads(data, buffers=buffers)
 
 
 def _read_exactly(fd: int, size: int) -> bytearray:
