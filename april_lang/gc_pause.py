@@ -14,10 +14,10 @@ tree and symbols in one go (they refer to each other, so reference counting alon
 from __future__ import annotations
 
 import gc
-from collections.abc import Callable
 
 TYPE_CHECKING = False  # (typing's own flag would import typing: about 2 ms of every start)
 if TYPE_CHECKING:
+    from collections.abc import Callable  # (collections costs a start about 1.3 ms)
     from typing import ParamSpec, TypeVar
 
     P = ParamSpec("P")

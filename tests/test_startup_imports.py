@@ -13,7 +13,7 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 FRONT_END = ("april_lang.parser", "april_lang.checker", "april_lang.compiler", "april_lang.vm.translator")
-HEAVY = ("numpy", "argparse", "re", "threading", "april_lang.ast")
+HEAVY = ("numpy", "argparse", "re", "threading", "collections", "april_lang.ast")
 
 
 def floor() -> set[str]:
