@@ -218,3 +218,20 @@ def test_repl_session_api_statuses():
     assert s.feed("WriteInt(a[2], 2)") == 0
     assert out.getvalue() == "6 5"
     assert "NIL" in err.getvalue()
+
+
+def test_the_installed_april_command_runs_april_test_with_worker_processes(tmp_path: Path) -> None:
+    """bin/april as installed (not `python -m april_lang`): `april test` starts its workers with
+    spawn, which imports the command's file again in each; the file must not run the command then."""
+    command = Path(sys.executable).parent / "april"
+    if not command.exists():
+        pytest.skip("no installed april command beside this interpreter")
+    root = Path(__file__).resolve().parent.parent / "programs"
+    for name in ("hello", "primes"):
+        for suffix in (".april", ".expected"):
+            (tmp_path / f"{name}{suffix}").write_bytes((root / f"{name}{suffix}").read_bytes())
+    done = subprocess.run(
+        [str(command), "test", "-j", "2", str(tmp_path)], capture_output=True, text=True, timeout=300
+    )
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert "internal error" not in done.stderr and done.stdout.count("ok") == 2, done.stdout
