@@ -220,11 +220,8 @@ def same_files(loader: ModuleLoader, lookups: list[tuple[str, str, str, str | No
         if now != found:
             return False
     for path, text in files:
-        try:
-            with open(path, encoding="utf-8") as f:
-                if f.read() != text:
-                    return False
-        except (OSError, UnicodeDecodeError):
+        read = loader.read(path)  # (kept by the loader: a compile after a miss reads it no more)
+        if isinstance(read, str) or read.text != text:
             return False
     return True
 
