@@ -95,7 +95,7 @@ def model_onset(stiffness: float, period_ms: int) -> float:
     cell = SimCell()
     try:
         robot = Robot(cell, period_ms=period_ms)
-        return critical_gain(loop_parameters(robot), stiffness)
+        return critical_gain(loop_parameters(robot.control), stiffness)
     finally:
         cell.close()
 

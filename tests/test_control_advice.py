@@ -69,7 +69,9 @@ def test_the_unstable_stop_names_the_gain_stable_gain_gives():
         robot.force_ref(tip)
         robot.move(over(robot, "sample_foam_pad", 0.0, 3.0))
         robot.compmove(Sensor.ForceSensor, tip, robot.here(), PRESS, After(2.0))  # learn the pad
-        critical = stability.critical_gain(stability.loop_parameters(robot), robot.contact_stiffness or 0.0)
+        critical = stability.critical_gain(
+            stability.loop_parameters(robot.control), robot.contact_stiffness or 0.0
+        )
         robot.gain(Gain.diagonal([0.0, 0.0, 4.0 * critical, 0.0, 0.0, 0.0]))
         with pytest.raises(SafetyStop) as stop:
             robot.compmove(Sensor.ForceSensor, tip, robot.here(), PRESS, After(4.0))

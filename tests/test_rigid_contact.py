@@ -136,7 +136,7 @@ def test_the_model_matches_the_measured_onset_in_the_cell(tmp_path):
         return float(fz[t > t[-1] - 1.0].std())
 
     cell = SimCell()
-    k = stability.critical_gain(stability.loop_parameters(Robot(cell, period_ms=28)), 100.0)
+    k = stability.critical_gain(stability.loop_parameters(Robot(cell, period_ms=28).control), 100.0)
     cell.close()
     assert hold_std(0.75 * k) < 0.25 < hold_std(1.25 * k)
 
@@ -251,7 +251,7 @@ def test_an_oscillation_past_the_limit_is_stopped_within_a_second(period, stiffn
     cell.set_surfaces(Surface(stiffness * 1e3, 0.0, 0.4), series_compliance=0.0)
     try:
         robot = Robot(cell, period_ms=period)
-        limit = stability.critical_gain(stability.loop_parameters(robot), stiffness)
+        limit = stability.critical_gain(stability.loop_parameters(robot.control), stiffness)
         tip = robot.peg_tip()
         robot.tool(tip)
         robot.force_ref(tip)
@@ -274,7 +274,7 @@ def test_stable_gain_advises_from_the_contact_met_and_a_past_limit_gain_is_warne
     assert status == 0, err
     before, after = (float(line.split(":")[1]) for line in out.splitlines())
     cell = SimCell()
-    lp = stability.loop_parameters(Robot(cell, period_ms=28))
+    lp = stability.loop_parameters(Robot(cell, period_ms=28).control)
     cell.close()
     assert before == pytest.approx(stability.advised_gain(lp, 1.0 / ROBOT_COMPLIANCE / 1e3), rel=1e-3)
     assert after == pytest.approx(before, rel=0.1)  # aluminium: all but the arm's own stiffness
@@ -294,14 +294,18 @@ def test_the_default_law_gains_the_setpoint_axes_and_und_entries_take_it():
     cell = SimCell()
     try:
         robot = Robot(cell, period_ms=28)
-        k = stability.advised_gain(stability.loop_parameters(robot), robot.max_contact_stiffness)
+        k = stability.advised_gain(
+            stability.loop_parameters(robot.control), robot.control.max_contact_stiffness
+        )
         setpoint = np.array([0.0, UND, 5.0, 0.0, 0.0, 0.3])
-        default = ForceLoop(robot, setpoint, np.eye(4), None)
+        default = ForceLoop(robot.control, setpoint, np.eye(4), None)
         assert np.allclose(default.matrix, np.diag([0, 0, k, 0, 0, K_TORQUE]))
         assert default.auto == [2]
-        mixed = ForceLoop(robot, setpoint, np.eye(4), np.diag([0.01, 0.01, np.nan, 500.0, 0.01, 0.01]))
+        mixed = ForceLoop(
+            robot.control, setpoint, np.eye(4), np.diag([0.01, 0.01, np.nan, 500.0, 0.01, 0.01])
+        )
         assert np.allclose(mixed.matrix, np.diag([0.01, 0.01, k, 500.0, 0.01, 0.01]))
-        exact = ForceLoop(robot, setpoint, np.eye(4), np.diag([0.0, 0.0, 4.0, 0.0, 0.0, 0.0]))
+        exact = ForceLoop(robot.control, setpoint, np.eye(4), np.diag([0.0, 0.0, 4.0, 0.0, 0.0, 0.0]))
         assert exact.auto == [] and exact.matrix[2, 2] == 4.0  # a program's own K, as given
     finally:
         cell.close()

@@ -112,7 +112,7 @@ def test_out_of_reach_is_reported_before_moving(cell, tmp_path):
         == Status.OutOfReach
     )
     assert np.allclose(cell.joint_positions(), q0, atol=1e-6)
-    assert robot.steps == 0
+    assert robot.control.steps == 0
     robot.close()
 
 
@@ -120,7 +120,7 @@ def test_movej_past_a_joint_limit_is_refused(cell, tmp_path):
     robot = fresh_robot(cell, tmp_path, 28)
     robot.tolerate(True)
     assert robot.movej(0, 90, -90, 0, 120, 0) == Status.JointLimit
-    assert robot.steps == 0
+    assert robot.control.steps == 0
 
 
 # ---------------------------------------------------------------- guarded and compliant motions
@@ -324,9 +324,9 @@ def test_joint_limit_is_caught_when_a_joint_runs_into_it(cell, tmp_path):
 
     robot = fresh_robot(cell, tmp_path, 28)
     move = CompMove(
-        robot, Sensor.ForceSensor, frames.null(), robot.here(), Force((0, 0, 0, 0, 0, 0)), After(1.0)
+        robot.control, Sensor.ForceSensor, frames.null(), robot.here(), Force((0, 0, 0, 0, 0, 0)), After(1.0)
     )
-    q = robot.upper.copy() - np.radians(0.5)
+    q = robot.control.upper.copy() - np.radians(0.5)
     q[:4] = 0.0
     toward, away = np.array([0, 0, 0, 0, 0.1, 0]), np.array([0, 0, 0, 0, -0.1, 0])
     status, message = move.safety([0.0] * 6, q, toward)
@@ -349,25 +349,25 @@ def test_the_folded_period_is_the_law_step_by_step(cell, tmp_path):
     ref = frames.trans(5, -10, 180, 8, -6, 20)
     robot.force_ref(frames.trans(0, 3, 150, 0, 4, 0))
     robot.gain(Gain.from_matrix(np.diag([0.5, 0.5, 4.0, 20.0, 0.3, 0.3]) + 0.05 * rng.normal(size=(6, 6))))
-    robot.force_reader.bias = rng.normal(size=6) * 0.1
+    robot.control.force_reader.bias = rng.normal(size=6) * 0.1
     setpoint = Force((0.0, UND, 5.0, 0.1, 0.0, UND))
     target = robot.here() @ frames.trans(30, 40, -20, 5, -8, 12)
-    move = CompMove(robot, Sensor.ForceSensor, ref, target, setpoint, After(1.0))
-    robot.motion = robot.context("CompMove", ref, False)
+    move = CompMove(robot.control, Sensor.ForceSensor, ref, target, setpoint, After(1.0))
+    robot.control.motion = robot.control.context("CompMove", ref, False)
     move.accel = (rng.normal(size=6) * [0.5, 0.5, 0.5, 2.0, 2.0, 2.0]).tolist()
     flange_m, raw = cell.flange_pose(), cell.read_force()
     rows = flange_m.tolist()
     out = move.period_matrix() @ np.array(raw.tolist() + move.period_inputs(rows))
 
-    fs = robot.force_reader.compensated(raw, flange_m)
+    fs = robot.control.force_reader.compensated(raw, flange_m)
     rot_f, a, alpha = flange_m[:3, :3], np.array(move.accel[:3]), np.array(move.accel[3:])
     a_com = a + np.cross(alpha, rot_f @ move.com_in_flange)  # the load as a point mass
     f = move.load_mass * (move.sensor_rot_t @ rot_f.T @ a_com)
     inertial = np.concatenate([f, np.cross(move.load_com, f)])
-    fc = robot.motion.cms @ (fs - inertial)
-    assert np.allclose(out[:6], robot.force_cms @ fs, atol=1e-9)
+    fc = robot.control.motion.cms @ (fs - inertial)
+    assert np.allclose(out[:6], robot.control.force_cms @ fs, atol=1e-9)
     assert np.allclose(out[6:12], fc, atol=1e-9)
-    assert np.allclose(out[12:18], robot.motion.cms @ fs, atol=1e-9)  # measured, the inertia and all
+    assert np.allclose(out[12:18], robot.control.motion.cms @ fs, atol=1e-9)  # measured, the inertia and all
     # the law on that Fc, as the force loop applies it in contact (out of it, the approach is bounded)
     law = np.asarray(move.matrix) @ np.where(np.isnan(setpoint.array()), 0.0, setpoint.array() - fc)
     bound = move.force.approach_cap  # the force one period may add to the contact

@@ -23,7 +23,8 @@ import pytest
 from april_lang import cli
 from april_lang.runtime import approach, frames, motions
 from april_lang.runtime.errors import RuntimeFault, SafetyStop
-from april_lang.runtime.robot import RATED, Robot
+from april_lang.runtime.over_force import RATED
+from april_lang.runtime.robot import Robot
 from april_lang.runtime.values import UND, Force, Reached, Sensor, Status
 
 simcell = pytest.importorskip("sim.simcell")
@@ -139,7 +140,7 @@ def test_a_fast_motion_into_a_solid_meets_it_at_the_impact_speed(cell):
     robot, _ = fresh(cell, 1)
     robot.move(above(robot, "contour", 10.0, 30.0))
     rec = TipRecorder(cell)
-    robot.backend = rec
+    robot.control.backend = rec
     robot.tolerate(True)
     robot.speed(500.0)
     assert robot.moves(above(robot, "contour", 10.0, -30.0)) == Status.OverForce
@@ -157,9 +158,9 @@ def test_a_motion_that_stays_clear_is_not_slowed(cell):
     robot, _ = fresh(cell)
     robot.move(above(robot, "plate", 40.0, 60.0))
     robot.speed(500.0)
-    plan = motions.plan_line(robot, above(robot, "plate", -40.0, 60.0))
+    plan = motions.plan_line(robot.control, above(robot, "plate", -40.0, 60.0))
     assert plan is not None
-    assert robot.approach.plan(plan.q_at, plan.profile.top_rate()) is None
+    assert robot.control.approach.plan(plan.q_at, plan.profile.top_rate()) is None
 
 
 def test_the_cap_brakes_at_the_stated_deceleration():
@@ -183,12 +184,14 @@ def test_the_rating_is_checked_in_the_sensor_frame(cell):
     robot, _ = fresh(cell)
     robot.force_ref(robot.peg_tip())
     robot.tolerate(True)
-    robot.motion = robot.context("CompMove", robot.force_ref_mm, False)
+    robot.control.motion = robot.control.context("CompMove", robot.settings.force_ref_mm, False)
     within = [0.0, 15.0, 0.0, 0.1, 0.0, 0.0]  # at the tip: fy 15 N, almost no moment
-    assert robot.check_force(within, np.array([0.0, 15.0, -5.0, 2.0, 0.0, 0.0])) is None
+    assert robot.control.check_force(within, np.array([0.0, 15.0, -5.0, 2.0, 0.0, 0.0])) is None
     at_rating = np.array([0.0, 19.0, -5.0, 3.92, 0.0, 0.0])  # the sensor's mx clipped at 3.92
-    assert robot.check_force(within, at_rating) == Status.OverForce
-    assert robot.over_rating(at_rating.tolist()) is None  # (a shrinking or steady first period passes)
+    assert robot.control.check_force(within, at_rating) == Status.OverForce
+    assert (
+        robot.control.over_rating(at_rating.tolist()) is None
+    )  # (a shrinking or steady first period passes)
 
 
 def test_a_collision_names_the_object_the_frame_and_the_line(cell):
@@ -213,7 +216,7 @@ def test_force_limit_above_the_rating_is_refused(cell):
     with pytest.raises(RuntimeFault, match="mx = inf"):
         robot.force_limit(Force((UND, UND, UND, math.inf, UND, UND)))
     robot.force_limit(Force((UND, UND, 40.0, UND, UND, UND)))  # within: taken
-    assert robot.limit_list[2] == 40.0
+    assert robot.settings.limit_list[2] == 40.0
 
 
 # ---------------------------------------------------------------- through the command line

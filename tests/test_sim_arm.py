@@ -219,8 +219,8 @@ def test_the_runtime_plans_with_the_arm_model_its_backend_publishes(sim):
     assert sim.arm_model().solve(turned, sim.joint_positions()).status == "Ok"
     turned_mm = turned.copy()
     turned_mm[:3, 3] *= 1000.0
-    assert robot.solve_ik(turned_mm, sim.joint_positions()) is None
-    assert robot.refused_status.name == "JointLimit"
+    assert robot.control.solve_ik(turned_mm, sim.joint_positions()) is None
+    assert robot.control.refused_status.name == "JointLimit"
 
 
 class ReticentCell:
@@ -256,15 +256,15 @@ class ReticentCell:
 
 
 def test_a_backend_without_the_optional_figures_gets_the_stated_defaults(sim, tmp_path):
+    from april_lang.runtime import controller, stability
     from april_lang.runtime import robot as R
-    from april_lang.runtime import stability
 
     sim.reset_joints(np.radians(NAMED_DEG["qr"]))
     robot = R.Robot(ReticentCell(sim), period_ms=28, snapshot_path=str(tmp_path / "cell.png"))
-    assert robot.max_contact_stiffness == R.DEFAULT_STIFFNESS_BOUND
-    loop = stability.loop_parameters(robot)
+    assert robot.control.max_contact_stiffness == controller.DEFAULT_STIFFNESS_BOUND
+    loop = stability.loop_parameters(robot.control)
     assert loop.servo_gain == stability.SERVO_GAIN and loop.inertia_window == 1
-    assert robot.run_info().scene is None and robot.approach.solids is None  # no slowing down
+    assert robot.run_info().scene is None and robot.control.approach.solids is None  # no slowing down
     assert robot.movej(0, 80, -90, 0, 0, 0).name == "Ok"  # it moves all the same
     with pytest.raises(OSError, match="takes no pictures"):
         robot.close()

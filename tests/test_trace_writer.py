@@ -171,7 +171,9 @@ def test_a_compmoves_rows_are_those_of_each_row_made_alone(tmp_path):
         keep = robot.trace.period_row
 
         def period_row(t, flange_m, raw, q, ir, us, motion, line, maker):
-            seen.append((t, flange_m.copy(), raw.copy(), q.copy(), robot.motion, robot.force_reader.bias))
+            seen.append(
+                (t, flange_m.copy(), raw.copy(), q.copy(), robot.motion, robot.control.force_reader.bias)
+            )
             keep(t, flange_m, raw, q, ir, us, motion, line, maker)
 
         robot.trace.period_row = period_row  # type: ignore[method-assign]
@@ -188,8 +190,8 @@ def test_a_compmoves_rows_are_those_of_each_row_made_alone(tmp_path):
     for row, (t, flange_m, raw, q, motion, bias) in zip(rows, seen, strict=True):
         flange = flange_m.copy()
         flange[:3, 3] /= frames.MM
-        wrench = motion.cms @ robot.force_reader.compensated(raw, flange_m)
-        assert robot.force_reader.bias is bias
+        wrench = motion.cms @ robot.control.force_reader.compensated(raw, flange_m)
+        assert robot.control.force_reader.bias is bias
         pose = frames.decompose(flange @ motion.frame)
         cells = [f"{t:.4f}"] + [f"{v:.3f}" for v in pose] + [f"{v:.3f}" for v in wrench[:3]]
         cells += [f"{v:.4f}" for v in wrench[3:]] + [f"{v:.3f}" for v in np.degrees(q)]

@@ -34,5 +34,5 @@ def make_robot(ctx: Any, options: Any) -> Any:
     )
     robot.motion_started = motion_clock(backend)
     if getattr(ctx, "warn", None) is not None:
-        robot.warning_sink = ctx.warn
+        robot.control.warning_sink = ctx.warn
     return robot

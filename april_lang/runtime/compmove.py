@@ -35,7 +35,7 @@ from april_lang.runtime.values import (
 )
 
 if TYPE_CHECKING:
-    from april_lang.runtime.robot import Robot
+    from april_lang.runtime.controller import Controller
 
 REACHED_MM = 0.5  # Reached(axis): within 0.5 mm (translational axes) ...
 REACHED_DEG = 0.5  # ... or 0.5° (rotational axes) of the target's coordinate
@@ -52,7 +52,7 @@ TWIST_SMOOTHING = stability.TWIST_FILTER_TIME  # s
 JOINT_MARGIN = np.radians(1.0)  # JointLimit when a joint comes this close to a limit, moving toward it
 
 
-def rf_side(robot: Robot, ref: np.ndarray) -> float:
+def rf_side(robot: Controller, ref: np.ndarray) -> float:
     """Sign of RF's y relative to LF's in the compliance frame ref (relative to the flange, mm)."""
     poses = robot.backend.ir_frames()
     rf, lf = poses["RF"][:3, 3] / frames.MM, poses["LF"][:3, 3] / frames.MM
@@ -98,7 +98,7 @@ ZERO_TWIST = [0.0] * 6
 class CompMove:
     def __init__(
         self,
-        robot: Robot,
+        robot: Controller,
         sensor: Sensor,
         ref: np.ndarray,
         target: np.ndarray,

@@ -38,7 +38,7 @@ from april_lang.runtime.guard import Oscillation, StabilityGuard
 from april_lang.runtime.values import AXES
 
 if TYPE_CHECKING:
-    from april_lang.runtime.robot import Robot
+    from april_lang.runtime.controller import Controller
 
 BOUNCE_PEAK = 1.5  # setpoints: a contact that broke after pressing this hard bounced
 PREVIEW_EVERY = 0.004  # s: how often the corner preview looks ahead
@@ -53,7 +53,9 @@ LANDING_FORCE = 29.4  # N: half the sensor's rated 58.8 N
 
 
 class ForceLoop:
-    def __init__(self, robot: Robot, setpoint: np.ndarray, ref: np.ndarray, user: np.ndarray | None) -> None:
+    def __init__(
+        self, robot: Controller, setpoint: np.ndarray, ref: np.ndarray, user: np.ndarray | None
+    ) -> None:
         """`user`: the program's K (Robot.Gain), None for the default; an Und entry of it is the
         default law's (on the diagonal: the scheduled gain on a translational axis, K_TORQUE
         on a rotational one, where the setpoint is non-zero; off it, 0)."""

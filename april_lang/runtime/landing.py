@@ -39,7 +39,7 @@ import numpy as np
 from april_lang.runtime import approach, frames
 
 if TYPE_CHECKING:
-    from april_lang.runtime.robot import Robot
+    from april_lang.runtime.controller import Controller
     from sim.backend import RobotBackend
 
 LANDING_MARGIN = 0.5  # mm: the last of the gap run at the law's approach speed
@@ -76,7 +76,7 @@ class Landing:
         return max(allowed - touch_speed, 0.0)
 
 
-def plan(robot: Robot, push_world: np.ndarray, period: float, filter_time: float) -> Landing | None:
+def plan(robot: Controller, push_world: np.ndarray, period: float, filter_time: float) -> Landing | None:
     """The landing of a force motion pushing along push_world (unit, world) from where the arm
     is now; None where the backend cannot say where the solids are or what the arm weighs."""
     solids = robot.approach.solids

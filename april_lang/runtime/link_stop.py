@@ -24,7 +24,7 @@ from april_lang.runtime.values import Status
 from sim.backend import LinkFault
 
 if TYPE_CHECKING:
-    from april_lang.runtime.robot import Robot
+    from april_lang.runtime.controller import Controller
 
 
 def status_of(fault: LinkFault) -> Status:
@@ -32,40 +32,40 @@ def status_of(fault: LinkFault) -> Status:
     return Status.Overrun if fault.status == Status.Overrun.name else Status.LinkLost
 
 
-def stop(robot: Robot, fault: LinkFault, outside: str = "") -> NoReturn:
+def stop(control: Controller, fault: LinkFault, outside: str = "") -> NoReturn:
     """Stop the arm for `fault`, mark the trace, set Status() and raise SafetyStop. `outside`:
     what was running when no motion was (the tare, a sensor read), for the message."""
     status = status_of(fault)
-    name = robot.motion.name
+    name = control.motion.name
     during = f" during {name}" if name != "Idle" else (f" during {outside}" if outside else "")
     message = f"{status.name}: {fault.message}{during}"
     if status == Status.Overrun:
-        halt(robot, name if name != "Idle" else (outside or "Hold"), status)
+        halt(control, name if name != "Idle" else (outside or "Hold"), status)
     else:
-        hold_once(robot)
-        if robot.trace is not None and name != "Idle":
-            robot.trace.mark_status(status.name)
-    if robot.trace is not None:
-        robot.trace.mark_stop(message)
-    robot.last_status = status
-    robot.motion = robot.context("Idle", robot.tool_mm, False)
-    robot.prev_force = robot.prev_raw = None
-    robot.flush()
+        hold_once(control)
+        if control.trace is not None and name != "Idle":
+            control.trace.mark_status(status.name)
+    if control.trace is not None:
+        control.trace.mark_stop(message)
+    control.last_status = status
+    control.motion = control.idle()
+    control.prev_force = control.prev_raw = None
+    control.flush()
     raise SafetyStop(message, status.name)
 
 
-def halt(robot: Robot, name: str, status: Status) -> None:
+def halt(control: Controller, name: str, status: Status) -> None:
     """Hold the arm and step until it is still, as a safety stop does (its rows in the trace,
     named `name`, the last marked); a fault on the way leaves it at one hold."""
     try:
-        robot._halt_arm(name, status.name, row_written=False)
+        control.halt(name, status.name, row_written=False)
     except LinkFault:
-        hold_once(robot)
+        hold_once(control)
 
 
-def hold_once(robot: Robot) -> None:
+def hold_once(control: Controller) -> None:
     """Tell the arm to hold, best effort: the link may be gone."""
     try:
-        robot.backend.hold()
+        control.backend.hold()
     except LinkFault:
         pass

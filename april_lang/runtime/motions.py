@@ -21,7 +21,7 @@ from april_lang.runtime import frames
 from april_lang.runtime.values import Status
 
 if TYPE_CHECKING:
-    from april_lang.runtime.robot import Robot
+    from april_lang.runtime.controller import Controller
 
 JOINT_SPEED_FRACTION = 0.5  # of the backend's joint-speed limits
 JOINT_ACCEL_TIME = 0.3  # s to reach a joint motion's top speed
@@ -72,16 +72,16 @@ class Trapezoid:
         return 1.0 - 0.5 * vp / ta * rest * rest, vp * rest / ta
 
 
-def joint_motion(robot: Robot, q_goal: np.ndarray, name: str) -> Status:
+def joint_motion(control: Controller, q_goal: np.ndarray, name: str) -> Status:
     """Move every joint to q_goal (rad) on one synchronized trapezoid."""
-    q0 = robot.q_set.copy()
+    q0 = control.q_set.copy()
     delta = q_goal - q0
-    vmax = robot.backend.velocity_limits() * JOINT_SPEED_FRACTION
+    vmax = control.backend.velocity_limits() * JOINT_SPEED_FRACTION
     profile = max(
         (Trapezoid.timed(abs(d), v, JOINT_ACCEL_TIME) for d, v in zip(delta, vmax, strict=True)),
         key=lambda p: p.duration,
     )
-    return _stream(robot, name, profile, lambda s: q0 + s * delta, lambda s, ds: ds * delta, q_goal)
+    return _stream(control, name, profile, lambda s: q0 + s * delta, lambda s, ds: ds * delta, q_goal)
 
 
 @dataclass(frozen=True)
@@ -103,63 +103,65 @@ class LinePlan:
         return ds * (n - 1) * (self.path[i + 1] - self.path[i])
 
 
-def plan_line(robot: Robot, goal_tool_mm: np.ndarray) -> LinePlan | None:
+def plan_line(control: Controller, goal_tool_mm: np.ndarray) -> LinePlan | None:
     """Plan a straight line of the tool to goal (mm), orientation about a fixed axis, at Speed;
-    None (robot.refused_status says why) when a knot is out of reach or past a limit."""
-    start_tool = robot.here()
-    tool_inv = frames.inverse(robot.tool_mm)
+    None (control.refused_status says why) when a knot is out of reach or past a limit."""
+    start_tool = control.here()
+    tool_inv = frames.inverse(control.tool_mm)
     length = frames.distance(start_tool, goal_tool_mm)
     turn = math.degrees(
         float(np.linalg.norm(frames.rotation_vector(start_tool[:3, :3].T @ goal_tool_mm[:3, :3])))
     )
     knots_n = max(2, int(math.ceil(max(length / LINE_KNOT_MM, turn / LINE_KNOT_DEG))) + 1)
-    knots = [robot.q_set.copy()]
+    knots = [control.q_set.copy()]
     for s in np.linspace(0.0, 1.0, knots_n)[1:]:
         pose = frames.interpolate(start_tool, goal_tool_mm, float(s)) @ tool_inv
-        sol = robot.solve_ik(pose, knots[-1])
+        sol = control.solve_ik(pose, knots[-1])
         if sol is None:
             return None
         knots.append(sol)
-    if length / robot.speed_mm_s >= turn / LINE_MAX_W:
-        profile = Trapezoid.timed(length, robot.speed_mm_s, LINE_ACCEL_TIME)
+    if length / control.speed_mm_s >= turn / LINE_MAX_W:
+        profile = Trapezoid.timed(length, control.speed_mm_s, LINE_ACCEL_TIME)
     else:
         profile = Trapezoid.timed(turn, LINE_MAX_W, LINE_ACCEL_TIME)
     return LinePlan(np.array(knots), profile)
 
 
-def line_motion(robot: Robot, plan: LinePlan, name: str) -> Status:
-    return _stream(robot, name, plan.profile, plan.q_at, plan.qd_at, plan.path[-1])
+def line_motion(control: Controller, plan: LinePlan, name: str) -> Status:
+    return _stream(control, name, plan.profile, plan.q_at, plan.qd_at, plan.path[-1])
 
 
-def _stream(robot: Robot, name: str, profile: Trapezoid, q_of_s, qd_of_s, q_goal: np.ndarray) -> Status:
+def _stream(
+    control: Controller, name: str, profile: Trapezoid, q_of_s, qd_of_s, q_goal: np.ndarray
+) -> Status:
     """Stream the profile (set-points interpolated at every servo tick), then settle."""
-    period = robot.period_s
+    period = control.period_s
     t = 0.0
     # None unless the tool runs into a solid faster than it may (approach.py)
-    cap = robot.approach.plan(q_of_s, profile.top_rate())
+    cap = control.approach.plan(q_of_s, profile.top_rate())
     clock = 1.0  # the motion's clock against the real one: below 1 while the cap slows it
 
     def command_at(time: float) -> None:
         s, ds = profile.at(min(time, profile.duration))
-        robot.command_joints(q_of_s(s), qd_of_s(s, ds * clock))
+        control.command_joints(q_of_s(s), qd_of_s(s, ds * clock))
 
     def command_slowed(time: float) -> None:
         command_at(t + (time - t) * clock)
 
     while t < profile.duration:
-        sample = robot.begin_period(name)
+        sample = control.begin_period(name)
         if sample.stop is not None:
             return sample.stop
         clock = 1.0 if cap is None else cap.clock(*profile.at(t))
-        robot.end_period_interpolated(command_at if clock == 1.0 else command_slowed, t)
+        control.end_period_interpolated(command_at if clock == 1.0 else command_slowed, t)
         t += period * clock
-    robot.command_joints(q_goal, np.zeros(6))
+    control.command_joints(q_goal, np.zeros(6))
     waited = 0.0
     while waited < SETTLE_MAX:
-        sample = robot.begin_period(name)
+        sample = control.begin_period(name)
         if sample.stop is not None:
             return sample.stop
-        robot.end_period()
+        control.end_period()
         waited += period
         assert sample.qd is not None  # begin_period samples the joint speeds
         if np.max(np.abs(sample.q - q_goal)) < SETTLE_TOL and np.max(np.abs(sample.qd)) < SETTLE_QD:
@@ -167,18 +169,18 @@ def _stream(robot: Robot, name: str, profile: Trapezoid, q_of_s, qd_of_s, q_goal
     return Status.Ok
 
 
-def delay(robot: Robot, seconds: float) -> Status:
+def delay(control: Controller, seconds: float) -> Status:
     """Hold the last set-point for `seconds` of simulated time."""
-    periods = int(round(seconds / robot.period_s))
+    periods = int(round(seconds / control.period_s))
     for _ in range(periods):
-        sample = robot.begin_period("Delay")
+        sample = control.begin_period("Delay")
         if sample.stop is not None:
             return sample.stop
-        robot.end_period()
+        control.end_period()
     return Status.Ok
 
 
-def joint_goal_for_tool(robot: Robot, tool_pose_mm: np.ndarray) -> np.ndarray | None:
+def joint_goal_for_tool(control: Controller, tool_pose_mm: np.ndarray) -> np.ndarray | None:
     """IK for a tool pose (mm) from the present set-point; None (and refused_status set) when impossible."""
-    flange = tool_pose_mm @ frames.inverse(robot.tool_mm)
-    return robot.solve_ik(flange, robot.q_set)
+    flange = tool_pose_mm @ frames.inverse(control.tool_mm)
+    return control.solve_ik(flange, control.q_set)

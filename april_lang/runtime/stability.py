@@ -39,7 +39,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:
-    from april_lang.runtime.robot import Robot
+    from april_lang.runtime.controller import Controller
 
 # The advised gain is the critical one over this margin (about 10 dB): at a third of the
 # critical gain the loop's slowest mode is still well damped on every period and stiffness
@@ -158,7 +158,7 @@ def advised_gain(lp: LoopParameters, stiffness: float) -> float:
     return lo
 
 
-def loop_parameters(robot: Robot, damping: float = 0.0) -> LoopParameters:
+def loop_parameters(robot: Controller, damping: float = 0.0) -> LoopParameters:
     """The loop of `robot`'s force motions now: its period, its backend's tick, servo and
     inertia window, and the load its wrist sensor carries."""
     backend = robot.backend

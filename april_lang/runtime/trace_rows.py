@@ -4,9 +4,9 @@ A row is kept in arrays made once (RowBlock), as one of two kinds:
 
 * a period row of a CompMove: the loop's own readings (the flange pose in m, the raw wrench
   reading, the joints in rad) with the PeriodRow that makes the row's pose, wrench and joint
-  angles of them: the very code that ran per period (Robot.period_row_writer), run later, where the
+  angles of them: the very code that ran per period (Controller.period_row_writer), run later, where the
   rows are written (in the trace's writer process when there is one);
-* a made row: its pose, wrench and joint angles already worked out (Robot.write_row).
+* a made row: its pose, wrench and joint angles already worked out (Controller.write_row).
 
 Either way its IR distances and ultrasound reading when sampled, and its cells that are not
 numbers (Cells: motion, line, status, the setpoint cells, stop). format_batch makes the text of
@@ -53,7 +53,7 @@ class PeriodRow:
         self.reader.bias = reader.bias.copy()
 
     def numbers(self, flange_m: np.ndarray, raw: np.ndarray, q: np.ndarray) -> tuple[tuple, list, list]:
-        """(pose, wrench, joints in degrees) of the row, as Robot.write_row makes them."""
+        """(pose, wrench, joints in degrees) of the row, as Controller.write_row makes them."""
         flange = flange_m.copy()
         flange[:3, 3] /= frames.MM
         wrench = self.cms @ self.reader.compensated(raw, flange_m)

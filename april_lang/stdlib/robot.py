@@ -98,7 +98,7 @@ def robot(ctx: NativeContext):
     number in the program, FILE:LINE in a user module (docs/contract.md, the trace's `line`)."""
     r = ctx.robot
     file = ctx.code_file() if ctx.code_file is not None else None
-    r.source_line = ctx.line if file is None else f"{file}:{ctx.line}"
+    r.control.source_line = ctx.line if file is None else f"{file}:{ctx.line}"
     return r
 
 
@@ -138,7 +138,7 @@ def check_setpoint_rating(ctx: NativeContext, setpoint) -> None:
     """A warning when a force setpoint asks more than the wrist sensor can read on an axis (its
     rating, docs/sensors.md): the reading stops at the rating, so the setpoint is never met and
     the over-force check stops the motion (OverForce) on the way there."""
-    from april_lang.runtime.robot import RATED_LIMIT
+    from april_lang.runtime.over_force import RATED_LIMIT
 
     if not isinstance(setpoint, V.Force):
         return
@@ -164,8 +164,8 @@ def check_force_frames(ctx: NativeContext, r, ref) -> None:
     any ForceRef): the motion's setpoint, K and end condition are then in one frame while the
     over-force check against ForceLimit (and ReadForce) is in the other, where the components
     are turned and the torques taken about another point (docs/contract.md, Frames and signs)."""
-    named = r.force_ref_mm is not None
-    force_frame = r.force_ref_mm if named else r.sensor_in_flange_mm
+    named = r.settings.force_ref_mm is not None
+    force_frame = r.settings.force_ref_mm if named else r.control.sensor_in_flange_mm
     apart = np.linalg.inv(force_frame) @ np.asarray(ref, dtype=float)
     offset = float(np.linalg.norm(apart[:3, 3]))
     cos_turn = (float(np.trace(apart[:3, :3])) - 1.0) / 2.0

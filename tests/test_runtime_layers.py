@@ -1,0 +1,48 @@
+"""The runtime's rooms import one way (docs/architecture.md, The runtime): the Robot stands on the
+Controller, the Controller on the settings and the over-force test, and the motions below are
+given a Controller: none of them imports robot.py, not even for a type, and the Controller
+imports none of them."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+RUNTIME = Path(__file__).resolve().parents[1] / "april_lang" / "runtime"
+MOTIONS = ("motions", "compmove", "force_loop", "landing", "stability", "link_stop")
+
+
+def imported(module: str) -> set[str]:
+    """The april_lang.runtime modules a runtime module names in any import, TYPE_CHECKING ones too."""
+    tree = ast.parse((RUNTIME / f"{module}.py").read_text(encoding="utf-8"))
+    names: set[str] = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.module == "april_lang.runtime":
+            names.update(alias.name for alias in node.names)
+        elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("april_lang.runtime."):
+            names.add((node.module or "").removeprefix("april_lang.runtime.").split(".")[0])
+        elif isinstance(node, ast.Import):
+            for alias in node.names:
+                if alias.name.startswith("april_lang.runtime."):
+                    names.add(alias.name.removeprefix("april_lang.runtime.").split(".")[0])
+    return names
+
+
+def test_no_runtime_module_but_the_entry_point_imports_the_robot() -> None:
+    importers = sorted(
+        path.stem
+        for path in RUNTIME.glob("*.py")
+        if path.stem not in ("robot", "__init__") and "robot" in imported(path.stem)
+    )
+    assert importers == []
+
+
+def test_the_motions_are_given_a_controller() -> None:
+    for module in MOTIONS:
+        assert "controller" in imported(module), module
+
+
+def test_the_controller_imports_no_motion_and_no_robot() -> None:
+    below = {"controller", "settings", "over_force", "run_outputs"}
+    for module in below:
+        assert not imported(module) & (set(MOTIONS) | {"robot"}), module
