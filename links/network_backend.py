@@ -63,7 +63,7 @@ from sim.backend import (
     Scene,
     ToolInfo,
 )
-from sim.priority import RealtimePriority, freeze_heap, thaw_heap
+from sim.priority import RealtimePriority
 from sim.workcell import Workcell
 
 NO_HEALTH = LinkHealth(late=0.0, lost=0, work=0.0)
@@ -125,8 +125,7 @@ class NetworkBackend(RobotBackend):
         self.health = NO_HEALTH
         self._open = self._late = self._work = 0.0  # the control period being gathered
         self._reading: tuple[int, Reading] | None = None  # (cycle, proximity reading) of this instant
-        freeze_heap()  # (before anything moves: the program's tree out of the collections)
-        self.priority.acquire()
+        self.priority.motion_begins()  # (before anything moves: the program's tree out of the collections)
 
     # ---------------------------------------------------------- time
     def time(self) -> float:
@@ -140,8 +139,7 @@ class NetworkBackend(RobotBackend):
         """A motion begins: the next step resynchronises (docstring above); the thread is
         real-time again if the runaway guard put it back, and what the program made since the
         last motion collected and frozen (sim/priority.py)."""
-        freeze_heap()
-        self.priority.acquire()
+        self.priority.motion_begins()
         self.returned = None
         self._open = self._late = self._work = 0.0
 
@@ -262,8 +260,7 @@ class NetworkBackend(RobotBackend):
             if link is not None:
                 link.close()
         self.world.close()
-        self.priority.release()
-        thaw_heap()
+        self.priority.close()
 
     # ---------------------------------------------------------- tools and mountings
     def tools(self) -> dict[str, ToolInfo]:

@@ -50,7 +50,7 @@ from pathlib import Path
 import numpy as np
 
 from sim.backend import ArmModel, LinkHealth, Overrun, RobotBackend, Scene, ToolInfo
-from sim.priority import RealtimePriority, freeze_heap, thaw_heap
+from sim.priority import RealtimePriority, freeze_heap
 
 SPIN = 0.0002  # s: the last part of a wait spent spinning, not sleeping (a sleep overshoots by ~0.1 ms)
 NO_HEALTH = LinkHealth(late=0.0, lost=0, work=0.0)
@@ -88,8 +88,7 @@ class PacedCell(RobotBackend):
         open (the tare's last ticks) is waited out first: every tick is paced. The thread is
         real-time from here on, where the system allows it, and what the program made since
         the last motion collected and frozen (sim/priority.py)."""
-        freeze_heap()
-        self.priority.acquire()
+        self.priority.motion_begins()
         if self.origin is not None:
             self.wait_until(self.origin + (self.cell.time() - self.sim_origin))
         self.origin = None
@@ -193,8 +192,7 @@ class PacedCell(RobotBackend):
         self.cell.hold()
 
     def close(self) -> None:
-        self.priority.release()
-        thaw_heap()
+        self.priority.close()
         self.cell.close()
 
     def tools(self) -> dict[str, ToolInfo]:

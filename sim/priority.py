@@ -73,6 +73,18 @@ class RealtimePriority:
         if watchdog is not None and watchdog is not threading.current_thread():
             watchdog.join(timeout=1.0)  # (it wakes at once: nothing of it outlives the release)
 
+    def motion_begins(self) -> bool:
+        """A real-time backend's part as a motion begins: what the program made since the last
+        motion collected and frozen (freeze_heap), then the calling thread real-time (acquire)."""
+        freeze_heap()
+        return self.acquire()
+
+    def close(self) -> None:
+        """A real-time backend's part as it closes: the normal scheduler again (release), and
+        what freeze_heap left out back in the collections (thaw_heap)."""
+        self.release()
+        thaw_heap()
+
     def _start_watchdog(self, ident: int) -> None:
         if self._watchdog is not None and self._watchdog.is_alive():
             return
