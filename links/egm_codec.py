@@ -67,9 +67,7 @@ class SensorSetpoint:
 def encode_robot(feedback: RobotFeedback) -> bytes:
     """The EgmRobot message (header type MSGTYPE_DATA) of ``feedback``."""
     m = egm_pb2.EgmRobot()
-    m.header.seqno = feedback.seqno % _UINT32
-    m.header.tm = feedback.tm % _UINT32
-    m.header.mtype = _DATA
+    _set_header(m.header, feedback.seqno, feedback.tm, _DATA)
     m.feedBack.joints.joints.extend(_degrees(feedback.joints))
     if feedback.flange is not None:
         _set_pose(m.feedBack.cartesian, feedback.flange)
@@ -87,9 +85,7 @@ def encode_robot(feedback: RobotFeedback) -> bytes:
 
 def decode_robot(data: bytes) -> RobotFeedback:
     """The RobotFeedback of an EgmRobot message; CodecError if it is not a valid one."""
-    m = _parse(egm_pb2.EgmRobot(), data, "EgmRobot")
-    if m.header.mtype != _DATA:
-        raise CodecError(f"EgmRobot: message type {m.header.mtype}, not MSGTYPE_DATA (2)")
+    m = _parse(egm_pb2.EgmRobot(), data, "EgmRobot", _DATA)
     joints = _radians(m.feedBack.joints.joints, "EgmRobot feedBack.joints")
     planned = (
         _radians(m.planned.joints.joints, "EgmRobot planned.joints")
@@ -115,9 +111,7 @@ def decode_robot(data: bytes) -> RobotFeedback:
 def encode_sensor(setpoint: SensorSetpoint) -> bytes:
     """The EgmSensor message (header type MSGTYPE_CORRECTION) of ``setpoint``."""
     m = egm_pb2.EgmSensor()
-    m.header.seqno = setpoint.seqno % _UINT32
-    m.header.tm = setpoint.tm % _UINT32
-    m.header.mtype = _CORRECTION
+    _set_header(m.header, setpoint.seqno, setpoint.tm, _CORRECTION)
     m.planned.joints.joints.extend(_degrees(setpoint.joints))
     if setpoint.speed is not None:
         m.speedRef.joints.joints.extend(_degrees(setpoint.speed))
@@ -127,9 +121,7 @@ def encode_sensor(setpoint: SensorSetpoint) -> bytes:
 def decode_sensor(data: bytes) -> SensorSetpoint:
     """The SensorSetpoint of an EgmSensor message; CodecError if it is not a valid joint set-point
     (a Cartesian one, planned.cartesian, is not: this link guides joints)."""
-    m = _parse(egm_pb2.EgmSensor(), data, "EgmSensor")
-    if m.header.mtype != _CORRECTION:
-        raise CodecError(f"EgmSensor: message type {m.header.mtype}, not MSGTYPE_CORRECTION (3)")
+    m = _parse(egm_pb2.EgmSensor(), data, "EgmSensor", _CORRECTION)
     if not m.planned.HasField("joints"):
         raise CodecError("EgmSensor: no planned.joints (this link takes joint set-points)")
     joints = _radians(m.planned.joints.joints, "EgmSensor planned.joints")
@@ -138,8 +130,16 @@ def decode_sensor(data: bytes) -> SensorSetpoint:
     return SensorSetpoint(seqno=m.header.seqno, tm=m.header.tm, joints=joints, speed=speed)
 
 
-def _parse(message, data: bytes, kind: str):
-    """message parsed from data; CodecError if protobuf cannot (or there is nothing)."""
+def _set_header(header, seqno: int, tm: int, mtype: int) -> None:
+    """An EgmHeader: the message's counters (wrapped to uint32) and its type."""
+    header.seqno = seqno % _UINT32
+    header.tm = tm % _UINT32
+    header.mtype = mtype
+
+
+def _parse(message, data: bytes, kind: str, mtype: int):
+    """message parsed from data; CodecError if protobuf cannot (or there is nothing), or if its
+    header is missing or says another message type than mtype."""
     if not data:
         raise CodecError(f"{kind}: an empty packet")
     try:
@@ -148,6 +148,9 @@ def _parse(message, data: bytes, kind: str):
         raise CodecError(f"{kind}: not a protobuf message of egm.proto ({e})") from None
     if not message.HasField("header"):
         raise CodecError(f"{kind}: no header")
+    if message.header.mtype != mtype:
+        name = egm_pb2.EgmHeader.MessageType.Name(mtype)
+        raise CodecError(f"{kind}: message type {message.header.mtype}, not {name} ({mtype})")
     return message
 
 
