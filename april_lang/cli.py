@@ -31,6 +31,9 @@ if TYPE_CHECKING:
     import argparse
     from typing import Any, TextIO
 
+    from links.robot_file import RobotFile
+    from sim.kinematics import ArmModel
+
 USAGE = """usage: april run FILE [--trace CSV] [--plot PNG] [--replay HTML] [--snapshot PNG] [--gui]
                           [--period MS] [--seed N] [--max-steps N] [--max-instructions N] [--cell TOML]
                           [--set NAME=VALUE ...] [--realtime] [--robot TOML] [-I DIR]...
@@ -132,13 +135,14 @@ def check_cell_options(args: argparse.Namespace) -> None:
         raise UsageError(f"--max-steps must be a positive number, found {args.max_steps}")
     if args.gui and not os.environ.get("DISPLAY"):
         raise UsageError("--gui needs a display: DISPLAY is not set")
-    if args.cell is not None:
-        check_cell_file(args.cell)
+    arm = None
     if args.robot is not None:
-        check_robot_file(args, [args.period])
+        arm = check_robot_file(args, [args.period]).arm.model
+    if args.cell is not None or arm is not None:
+        check_cell_file(args.cell, arm, args.robot)
 
 
-def check_robot_file(args: argparse.Namespace, periods: list[int]) -> None:
+def check_robot_file(args: argparse.Namespace, periods: list[int]) -> RobotFile:
     """Read the robot file now, and hold the control periods to whole cycles of its link
     (docs/robots.md): a bad file or period stops the run before anything moves."""
     from links.robot_file import RobotFileError, load_robot_file
@@ -158,18 +162,21 @@ def check_robot_file(args: argparse.Namespace, periods: list[int]) -> None:
             robot.cycles_per_period(period)
         except ValueError as e:
             raise UsageError(str(e)) from None
+    return robot
 
 
-def check_cell_file(path: str) -> None:
-    """Read the workcell file now, so that a bad one stops the run before anything moves."""
-    from sim.workcell import WorkcellError, load_workcell
+def check_cell_file(path: str | None, arm: ArmModel | None = None, robot: str = "") -> None:
+    """Read the workcell file now (the lab cell's if None), so that a bad one stops the run
+    before anything moves; with a robot file (`robot`), the start pose and reach are checked
+    against its arm, and a message says so."""
+    from sim.workcell import DEFAULT_CELL, WorkcellError, load_workcell
 
-    if not path:
+    if path is not None and not path:
         raise UsageError("--cell needs a file name")
     try:  # (the reader says a folder, a FIFO, a missing or unreadable file without a raw [Errno])
-        load_workcell(path)
+        load_workcell(DEFAULT_CELL if path is None else path, arm)
     except WorkcellError as e:
-        raise FileUsageError(str(e)) from None
+        raise FileUsageError(f"{e} (with the arm of {robot})" if robot else str(e)) from None
 
 
 def check_output_path(option: str, path: str) -> None:
@@ -568,7 +575,7 @@ def cmd_sweep(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
     from april_lang import sweep
 
     read_source(args.file)  # a usage error now, not one per run
-    for cell in args.cell:
+    for cell in args.cell if args.robot is None else []:  # (with --robot: checked with its arm below)
         check_cell_file(cell)  # a bad workcell file is a usage error now, not one per run
     workers = args.jobs if args.jobs is not None else sweep.default_workers()
     if args.robot is not None:
@@ -594,7 +601,9 @@ def cmd_sweep(args: argparse.Namespace, out: TextIO, err: TextIO) -> int:
         figures = sweep.parse_figures(args.figures) if args.figures is not None else None
         extra = ["--max-steps", str(args.max_steps)] if args.max_steps else []
         if args.robot is not None:  # one arm: its runs one after another
-            check_robot_file(args, [int(p) for p in periods or ["28"]])
+            arm = check_robot_file(args, [int(p) for p in periods or ["28"]]).arm.model
+            for cell in args.cell or [None]:
+                check_cell_file(cell, arm, args.robot)  # the start pose and the reach: the robot's arm's
             extra += ["--robot", args.robot]
         if max_instructions(args) is not None:
             extra += ["--max-instructions", str(args.max_instructions)]

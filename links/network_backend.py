@@ -64,7 +64,7 @@ from sim.backend import (
     ToolInfo,
 )
 from sim.priority import RealtimePriority, freeze_heap, thaw_heap
-from sim.workcell import Workcell
+from sim.workcell import DEFAULT_CELL, Workcell, load_workcell
 
 NO_HEALTH = LinkHealth(late=0.0, lost=0, work=0.0)
 PRIORITY = 10  # SCHED_FIFO's, below april serve's: the controller's side first
@@ -94,6 +94,8 @@ class NetworkBackend(RobotBackend):
         self.period = period
         self.on_period = on_period  # told each control period's health as it closes (bench/realtime.py)
         self.cycle = robot.arm.cycle
+        if not isinstance(cell, Workcell):  # its start pose and reach checked against this arm
+            cell = load_workcell(DEFAULT_CELL if cell is None else cell, arm.model)
         self.world = SimCell(cell=cell)
         self.egm: EgmLink | None = None
         self.netft: NetftLink | None = None

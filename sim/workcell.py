@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from sim.kinematics import ArmModel
 from sim.puma560 import FINGER_TIP, GRIPPER_LOAD_MASS, MODEL, SENSOR_MASS
 from sim.sensors.materials import (
     MATERIALS,
@@ -141,10 +142,11 @@ class Workcell:
 # ---------------------------------------------------------------- reading
 
 
-def load_workcell(path: str | Path) -> Workcell:
-    """Read and check the workcell file at `path` (WorkcellError if it is bad)."""
+def load_workcell(path: str | Path, arm: ArmModel | None = None) -> Workcell:
+    """Read and check the workcell file at `path` (WorkcellError if it is bad). The start pose
+    and the reach are checked against `arm` (a robot file's; the simulated PUMA 560 if None)."""
     text, data = read_toml(path, "a workcell file", WorkcellError)
-    reader = _Reader(str(path), text)
+    reader = _Reader(str(path), text, MODEL if arm is None else arm)
     defaults = None if Path(path).resolve() == DEFAULT_CELL else default_workcell()
     return reader.workcell(data, defaults)
 
@@ -163,6 +165,10 @@ class _Reader(FieldReader):
     """Checks the parsed tables field by field; an error names the field's line."""
 
     error = WorkcellError
+
+    def __init__(self, path: str, text: str, arm: ArmModel) -> None:
+        super().__init__(path, text)
+        self.arm = arm  # whose READY pose and reach the cell is checked against
 
     # ------------------------------------------------------------ values
     def number(
@@ -262,8 +268,8 @@ class _Reader(FieldReader):
     def clear_of_the_arm(self, table: Table, objects: list[Obj], tool: Tool) -> None:
         """No solid where the arm is at READY (where every run starts), the base's pedestal
         included, and no object twice (the same solid at the same place)."""
-        arm = _ready_arm_points(tool)
-        pedestal = arm[:, 2] <= MODEL.frames(MODEL.ready)[1][2, 3]
+        arm = _ready_arm_points(tool, self.arm)
+        pedestal = arm[:, 2] <= self.arm.frames(self.arm.ready)[1][2, 3]
         solids: list[tuple[tuple, Solid]] = [(("table",), b) for b in _table_solids(table)]
         solids += [(("objects", i, "position"), _object_solid(o, table.top)) for i, o in enumerate(objects)]
         for where, (centre, half, yaw) in solids:
@@ -294,7 +300,7 @@ class _Reader(FieldReader):
             bottom = table.top if o.bottom is None else o.bottom
             top = bottom + (o.size[2] if o.shape == "box" else o.base)
             point = np.array([*o.position, top])
-            if not any(_reaches_down(point, o.yaw, tip) for tip in tips):
+            if not any(_reaches_down(point, o.yaw, tip, self.arm) for tip in tips):
                 x, y, z = point
                 self.fail(
                     ("objects", i, "position"),
@@ -523,10 +529,10 @@ def _yaw_matrix(deg: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
 
 
-def _ready_arm_points(tool: Tool) -> np.ndarray:
+def _ready_arm_points(tool: Tool, arm: ArmModel) -> np.ndarray:
     """Points 5 mm apart along the arm at READY: from the base up through the DH frames'
     origins to the flange, and on along the tool to its tip (or the gripper's fingers)."""
-    frames = MODEL.frames(MODEL.ready)
+    frames = arm.frames(arm.ready)
     ends = [f[:3, 3] for f in frames]
     ends.append((frames[-1] @ np.array([0.0, 0.0, max(tool.tip, FINGER_TIP), 1.0]))[:3])
     points = [
@@ -539,7 +545,7 @@ def _ready_arm_points(tool: Tool) -> np.ndarray:
 REACH_TURNS = tuple(range(0, 360, 30))  # deg: the turns of the tool about the vertical tried
 
 
-def _reaches_down(point: np.ndarray, yaw: float, tip: float) -> bool:
+def _reaches_down(point: np.ndarray, yaw: float, tip: float, arm: ArmModel) -> bool:
     """Can a tool whose tip is `tip` along the flange's axis touch point pointing straight
     down (at some turn about the vertical), within the joints' limits?"""
     down = np.diag([1.0, -1.0, -1.0])  # the tool's axis along the world's -z
@@ -547,7 +553,7 @@ def _reaches_down(point: np.ndarray, yaw: float, tip: float) -> bool:
         flange = np.eye(4)
         flange[:3, :3] = _yaw_matrix(yaw + turn) @ down
         flange[:3, 3] = point - flange[:3, 2] * tip
-        if MODEL.solve(flange, MODEL.ready).q is not None:
+        if arm.solve(flange, arm.ready).q is not None:
             return True
     return False
 

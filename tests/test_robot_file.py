@@ -149,3 +149,40 @@ def test_april_run_refuses_a_bad_robot_file_or_period_before_anything_moves(tmp_
     assert status == 2 and "--period 6 ms" in err
     status, _, err = run(["sweep", program, "--robot", str(good), "-j", "2"])
     assert status == 2 and "one at a time" in err
+
+
+def short_arm_file(tmp_path: Path) -> Path:
+    """A robot file whose arm is the PUMA's geometry with its upper arm and forearm halved:
+    the lab cell's objects, 0.6 m from the base's axis, are out of its reach."""
+    table = np.array([[j.d, j.a, np.degrees(j.alpha)] for j in P.DH])
+    table[1, 1] *= 0.5  # a2
+    table[3, 0] *= 0.5  # d4
+    rows = ", ".join(f"[{d}, {a}, {alpha}]" for d, a, alpha in table)
+    lower = ", ".join(str(v) for v in np.degrees(P.LOWER))
+    upper = ", ".join(str(v) for v in np.degrees(P.UPPER))
+    ready = ", ".join(str(v) for v in np.degrees(P.MODEL.ready))
+    text = GOOD.replace(
+        'model = "puma560"\n',
+        f"dh = [{rows}]\nlower = [{lower}]\nupper = [{upper}]\nready = [{ready}]\n"
+        "velocity_limits = [90, 90, 90, 180, 180, 180]\n"
+        "acceleration_limits = [200, 200, 200, 500, 500, 500]\n",
+    )
+    return write(tmp_path, text)
+
+
+def test_the_workcell_is_checked_against_the_robot_files_arm(tmp_path):
+    """The reach and the start pose are the robot's arm's, not the simulated PUMA's: the lab
+    cell the PUMA reaches is refused for a shorter arm, before any socket is opened."""
+    from sim.workcell import DEFAULT_CELL, WorkcellError, load_workcell
+
+    robot = load_robot_file(short_arm_file(tmp_path))
+    load_workcell(DEFAULT_CELL)  # the PUMA 560 reaches every object
+    with pytest.raises(WorkcellError, match=r"objects\[0\]\.position: out of the arm's reach"):
+        load_workcell(DEFAULT_CELL, robot.arm.model)
+    program = tmp_path / "p.april"
+    program.write_text("MODULE p;\nBEGIN\nEND p.\n")
+    out, err = io.StringIO(), io.StringIO()
+    code = cli.main(["run", str(program), "--robot", str(short_arm_file(tmp_path))], out, err)
+    assert code == 2, err.getvalue()
+    assert "out of the arm's reach" in err.getvalue() and "with the arm of" in err.getvalue()
+    assert "lab_cell.toml:" in err.getvalue()
