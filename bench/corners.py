@@ -13,15 +13,19 @@ Speed 40: completes, least ≥ 0.5 N, peak ≤ 4·Fd.
 
 With --table1b, Table 1(b) as programs/table1b.april runs it (the empty gripper 25 mm above the
 flat start, RF and LF keeping d along the contour to y = 300 mm, the default C) at d = 10 and
-20 mm: the RMS and the largest |d − Dd| of RF and LF from when both first come within 0.5 mm
-of Dd, corners included, and the largest |f| the sensor reads (goals: RMS ≤ 0.3 mm, largest
-≤ 2 mm, |f| ≤ 1 N). With --fig4a, Fig. 4a's motion with k33 and k44 Und (K = 0.01 on x, y, ry,
+20 mm: the RMS and the largest |d − Dd| of RF and LF's readings from when both first come
+within 0.5 mm of Dd, corners included, and the largest |f| the sensor reads (goals: RMS ≤ 0.3
+mm, largest ≤ 2 mm, |f| ≤ 1 N); beside them the same of the beams' true distances, each beam's
+axis from the trace's pose to the contour's profile (the cell's geometry, no sensor in it): the
+readings carry the sensor's own errors at the corners (an edge's glitch, a tilted face read
+farther), which the loop follows and cannot see. --no-table1a leaves Table 1(a) out.
+With --fig4a, Fig. 4a's motion with k33 and k44 Und (K = 0.01 on x, y, ry,
 rz; fzd = 10 N, the sensor tared in the working orientation) from 15 mm above the flat start
 to y = 310 mm: the share of the sliding rows whose peg is within 1° of the face's normal,
 leaving out 5 mm before to 15 mm after each corner (goal: ≥ 90 %), and the largest tilt.
 
     PYTHONPATH=. python bench/corners.py [--periods 1,4,28] [--seeds 1,2,3] [--speeds 10,40]
-        [--stable-gain] [--table1b] [--fig4a]
+        [--stable-gain] [--table1b] [--fig4a] [--no-table1a]
 """
 
 from __future__ import annotations
@@ -40,11 +44,17 @@ sys.path[:] = [p for p in sys.path if Path(p or ".").resolve() != _HERE]
 from april_lang.runtime import frames  # noqa: E402
 from april_lang.runtime.robot import Robot  # noqa: E402
 from april_lang.runtime.values import UND, Distances, Force, Gain, Reached, Sensor, Status  # noqa: E402
+from sim.cell import contour_height  # noqa: E402
 from sim.simcell import SimCell  # noqa: E402
 
 DOWN = (0.0, 180.0, 0.0)
 PROFILE = (0.0, 60.0, 120.0, 200.0, 260.0, 320.0)  # the contour's breakpoints along its +Y, mm
 FD = 5.0
+# the contour's top at its breakpoints (mm), and past its ends, for the true distances
+PROFILE_HEIGHTS = (
+    np.array([-100.0, *PROFILE, 420.0]),
+    np.array([contour_height(y / 1000.0) * 1000.0 for y in (-100.0, *PROFILE, 420.0)]),
+)
 
 
 def on_contour(robot: Robot, y: float, height: float) -> np.ndarray:
@@ -126,6 +136,8 @@ def table1b(period: int, seed: int, d: float) -> tuple[str, dict[str, float]]:
             robot.tolerate(True)
             setpoint = Distances((d, d, UND, UND, UND, UND))
             status = robot.compmove(Sensor.ProxSensor, ref, on_contour(robot, 300.0, d), setpoint, Reached(1))
+            contour = robot.obj("contour")
+            beams = [frames.inverse(ref) @ frames.from_si(cell.ir_frames()[name]) for name in ("RF", "LF")]
             robot.close()
         finally:
             cell.close()
@@ -136,12 +148,43 @@ def table1b(period: int, seed: int, d: float) -> tuple[str, dict[str, float]]:
     near = np.all(np.abs(e) < 0.5, axis=1)
     if not near.any():
         return Status(status).name, {}
-    kept = e[int(np.argmax(near)) :]
+    first = int(np.argmax(near))
+    kept = e[first:]
+    true = true_distances(rows[first:], contour, beams) - d
     return Status(status).name, {
         "rms": float(np.sqrt(np.mean(kept**2))),
         "largest": float(np.abs(kept).max()),
+        "true_rms": float(np.sqrt(np.mean(true**2))),
+        "true_largest": float(np.abs(true).max()),
         "force": float(np.linalg.norm(f, axis=1).max()),
+        "time": float(rows[-1]["t"]) - float(rows[0]["t"]),
     }
+
+
+def true_distances(rows: list[dict[str, str]], contour: np.ndarray, beams: list[np.ndarray]) -> np.ndarray:
+    """(rows, beams) mm: along each beam's axis (`beams`: the sensors' frames in the compliance
+    frame, mm) from the row's pose to the contour's top (sim.cell.contour_height), stepped every
+    0.01 mm and refined between the last step above and the first below."""
+    inv = frames.inverse(contour)
+    steps = np.arange(0.0, 40.0, 0.01)
+    out = np.empty((len(rows), len(beams)))
+    for i, r in enumerate(rows):
+        pose = frames.trans(*(float(r[k]) for k in ("x", "y", "z", "rx", "ry", "rz")))
+        for j, beam in enumerate(beams):
+            sensor = inv @ pose @ beam  # in the contour's frame: y along the profile, z up
+            points = sensor[:3, 3][None, :] + steps[:, None] * sensor[:3, 2][None, :]
+            height = np.interp(points[:, 1], PROFILE_HEIGHTS[0], PROFILE_HEIGHTS[1])
+            below = np.nonzero(points[:, 2] <= height)[0]
+            if len(below) == 0:
+                out[i, j] = np.nan
+                continue
+            k = int(below[0])
+            if k == 0:
+                out[i, j] = 0.0
+                continue
+            above, under = points[k - 1, 2] - height[k - 1], points[k, 2] - height[k]
+            out[i, j] = steps[k - 1] + 0.01 * above / (above - under)
+    return out
 
 
 def fig4a_sliding(period: int, seed: int) -> tuple[str, dict[str, float]]:
@@ -222,6 +265,7 @@ def main() -> None:
     ap.add_argument("--stable-gain", action="store_true", help="also K(Z,Z) := StableGain(Z) at Speed 10")
     ap.add_argument("--table1b", action="store_true", help="also Table 1(b) at d = 10 and 20 mm")
     ap.add_argument("--fig4a", action="store_true", help="also Fig. 4a sliding with k33 and k44 Und")
+    ap.add_argument("--no-table1a", action="store_true", help="leave Table 1(a) out")
     args = ap.parse_args()
     periods = [int(p) for p in args.periods.split(",")]
     seeds = [int(s) for s in args.seeds.split(",")]
@@ -233,6 +277,7 @@ def main() -> None:
     head = f"{'law':>6} {'speed':>5} {'period':>6} {'seed':>4} {'status':>11} {'touch s':>7} {'landing':>7}"
     print(head + f" {'least':>6} {'<0.5N s':>7} {'peak':>6} {'flats':>6} {'slopes':>6} {'time s':>6}")
     cases = [(False, v) for v in speeds] + ([(True, 10.0)] if args.stable_gain else [])
+    cases = [] if args.no_table1a else cases
     for stable, speed in cases:
         for period in periods:
             for seed in seeds:
@@ -251,17 +296,20 @@ def main() -> None:
         print(
             "Table 1(b), the default C (goals: RMS <= 0.3 mm with the corners, largest <= 2 mm, |f| <= 1 N)"
         )
+        print("(readings: what RF and LF read; true: the beams' axes to the contour's geometry)")
         print(
-            f"{'d mm':>5} {'period':>6} {'seed':>4} {'status':>11} {'RMS mm':>7} {'largest':>7} {'|f| N':>6}"
+            f"{'d mm':>5} {'period':>6} {'seed':>4} {'status':>11} {'RMS mm':>7} {'largest':>7} "
+            f"{'true RMS':>8} {'largest':>7} {'|f| N':>6} {'time s':>6}"
         )
         for d in (10.0, 20.0):
             for period in periods:
                 for seed in seeds:
                     status, got = table1b(period, seed, d)
-                    g = {k: got.get(k, float("nan")) for k in ("rms", "largest", "force")}
+                    keys = ("rms", "largest", "true_rms", "true_largest", "force", "time")
+                    g = {k: got.get(k, float("nan")) for k in keys}
                     print(
                         f"{d:5g} {period:4d}ms {seed:4d} {status:>11} {g['rms']:7.3f} {g['largest']:7.2f} "
-                        f"{g['force']:6.2f}",
+                        f"{g['true_rms']:8.3f} {g['true_largest']:7.2f} {g['force']:6.2f} {g['time']:6.1f}",
                         flush=True,
                     )
     if args.fig4a:
