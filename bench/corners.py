@@ -18,14 +18,16 @@ within 0.5 mm of Dd, corners included, and the largest |f| the sensor reads (goa
 mm, largest ≤ 2 mm, |f| ≤ 1 N); beside them the same of the beams' true distances, each beam's
 axis from the trace's pose to the contour's profile (the cell's geometry, no sensor in it): the
 readings carry the sensor's own errors at the corners (an edge's glitch, a tilted face read
-farther), which the loop follows and cannot see. --no-table1a leaves Table 1(a) out.
+farther), which the loop follows and cannot see; --table1b-floor adds what a perfect follower
+reads (the gripper set every mm where both beams are exactly d from the contour).
+--no-table1a leaves Table 1(a) out.
 With --fig4a, Fig. 4a's motion with k33 and k44 Und (K = 0.01 on x, y, ry,
 rz; fzd = 10 N, the sensor tared in the working orientation) from 15 mm above the flat start
 to y = 310 mm: the share of the sliding rows whose peg is within 1° of the face's normal,
 leaving out 5 mm before to 15 mm after each corner (goal: ≥ 90 %), and the largest tilt.
 
     PYTHONPATH=. python bench/corners.py [--periods 1,4,28] [--seeds 1,2,3] [--speeds 10,40]
-        [--stable-gain] [--table1b] [--fig4a] [--no-table1a]
+        [--stable-gain] [--table1b] [--table1b-floor] [--fig4a] [--no-table1a]
 """
 
 from __future__ import annotations
@@ -161,6 +163,52 @@ def table1b(period: int, seed: int, d: float) -> tuple[str, dict[str, float]]:
     }
 
 
+def table1b_floor(d: float, step: float = 1.0) -> dict[str, float]:
+    """The readings of a perfect follower: the empty gripper placed (the arm's joints set, nothing
+    stepped) every `step` mm along the contour where both beams' axes are exactly d from the
+    contour's top, and RF and LF read there (seed 1). What no loop on these readings can beat:
+    a reading's error is (reading − true) + (true − d)."""
+    cell = SimCell(seed=1)
+    try:
+        robot = Robot(cell, period_ms=28, seed=1)
+        robot.equip("none")
+        ref = robot.tool_ref()
+        robot.tool(ref)
+        contour = robot.obj("contour")
+        beams = [frames.inverse(ref) @ frames.from_si(cell.ir_frames()[name]) for name in ("RF", "LF")]
+
+        def pose(y: float, height: float, tilt: float) -> np.ndarray:
+            return on_contour(robot, y, height) @ frames.rotx(tilt)
+
+        def off(y: float, v: np.ndarray) -> np.ndarray:
+            x, y_, z, rx, ry, rz = frames.decompose(pose(y, v[0], v[1]))
+            row = {"x": x, "y": y_, "z": z, "rx": rx, "ry": ry, "rz": rz}
+            return true_distances([{k: str(c) for k, c in row.items()}], contour, beams)[0] - d
+
+        errors, guess = [], np.array([d, 0.0])
+        for y in np.arange(15.0, 298.0, step):
+            guess = newton(lambda v, y=y: off(y, v), guess)
+            q = robot.solve_ik(pose(y, *guess) @ frames.inverse(ref), robot.q_set)
+            cell.reset_joints(q)
+            errors.append(robot.prox_reader.distances(cell.read_ir())[:2] - d)
+        robot.close()
+    finally:
+        cell.close()
+    e = np.array(errors)
+    return {"rms": float(np.sqrt(np.mean(e**2))), "largest": float(np.abs(e).max())}
+
+
+def newton(f, x: np.ndarray, tolerance: float = 1e-6) -> np.ndarray:
+    """A root of f: R² → R² near x, by Newton's steps on a forward-difference Jacobian."""
+    for _ in range(30):
+        fx = f(x)
+        if np.abs(fx).max() < tolerance:
+            break
+        jacobian = np.column_stack([(f(x + h) - fx) / 1e-4 for h in np.eye(2) * 1e-4])
+        x = x - np.linalg.solve(jacobian, fx)
+    return x
+
+
 def true_distances(rows: list[dict[str, str]], contour: np.ndarray, beams: list[np.ndarray]) -> np.ndarray:
     """(rows, beams) mm: along each beam's axis (`beams`: the sensors' frames in the compliance
     frame, mm) from the row's pose to the contour's top (sim.cell.contour_height), stepped every
@@ -266,18 +314,23 @@ def main() -> None:
     ap.add_argument("--table1b", action="store_true", help="also Table 1(b) at d = 10 and 20 mm")
     ap.add_argument("--fig4a", action="store_true", help="also Fig. 4a sliding with k33 and k44 Und")
     ap.add_argument("--no-table1a", action="store_true", help="leave Table 1(a) out")
+    ap.add_argument("--table1b-floor", action="store_true", help="also a perfect follower's readings")
     args = ap.parse_args()
     periods = [int(p) for p in args.periods.split(",")]
     seeds = [int(s) for s in args.seeds.split(",")]
     speeds = [float(v) for v in args.speeds.split(",")]
-    print(
-        "Table 1(a), the default law, fzd 5 N (goals: touch <= 2 s; Speed 10: least >= 0.5 N, peak <= 10 N,"
-    )
-    print("flats <= 0.1 N, slopes <= 0.3 N; Speed 40: EndReached, least >= 0.5 N, peak <= 20 N)")
-    head = f"{'law':>6} {'speed':>5} {'period':>6} {'seed':>4} {'status':>11} {'touch s':>7} {'landing':>7}"
-    print(head + f" {'least':>6} {'<0.5N s':>7} {'peak':>6} {'flats':>6} {'slopes':>6} {'time s':>6}")
     cases = [(False, v) for v in speeds] + ([(True, 10.0)] if args.stable_gain else [])
     cases = [] if args.no_table1a else cases
+    if cases:
+        print(
+            "Table 1(a), the default law, fzd 5 N (goals: touch <= 2 s; Speed 10: least >= 0.5 N, "
+            "peak <= 10 N,"
+        )
+        print("flats <= 0.1 N, slopes <= 0.3 N; Speed 40: EndReached, least >= 0.5 N, peak <= 20 N)")
+        head = (
+            f"{'law':>6} {'speed':>5} {'period':>6} {'seed':>4} {'status':>11} {'touch s':>7} {'landing':>7}"
+        )
+        print(head + f" {'least':>6} {'<0.5N s':>7} {'peak':>6} {'flats':>6} {'slopes':>6} {'time s':>6}")
     for stable, speed in cases:
         for period in periods:
             for seed in seeds:
@@ -312,6 +365,11 @@ def main() -> None:
                         f"{g['true_rms']:8.3f} {g['true_largest']:7.2f} {g['force']:6.2f} {g['time']:6.1f}",
                         flush=True,
                     )
+    if args.table1b_floor:
+        print("Table 1(b)'s floor: the readings where both beams are exactly d from the contour, every mm")
+        for d in (10.0, 20.0):
+            got = table1b_floor(d)
+            print(f"{d:5g} RMS {got['rms']:.3f} mm, largest {got['largest']:.2f} mm", flush=True)
     if args.fig4a:
         print(
             "Fig. 4a sliding, k33 and k44 Und (goal: >= 90 % of the sliding rows within 1 deg of the normal)"

@@ -331,17 +331,11 @@ def test_table1b_keeps_10_mm_without_touching(runs, period):
     assert not np.isnan(e).any(), "lost the echo"
     assert rms(e) < 1.0, rms(e)
     assert np.nanmin(np.concatenate([rf, lf])) > 3.0
-    # never touched: no contact force (after the start's acceleration, which reads ~1.5 N).
-    # The gripper turns with the slopes, and while its turn speeds up or slows down the sensor
-    # reads the load's inertia (0.73 kg, its centre 88 mm from ToolRef: 25 rad/s² at a corner
-    # reads ~2 N), so the bar holds where the turn's angular acceleration is below 5 rad/s²,
-    # and everywhere for 3 N, less than a 1.5 mm push of the 2 N/mm contact
-    t = column(rows, "t")
+    # never touched, and the empty gripper's inertia under 1 N all along (Table 1(b)'s goal):
+    # the default C's change per second is bounded (runtime/proximity_bounds.py); before, the
+    # turn at a corner's reading jump and the start read up to 2.2 N at 1 and 4 ms
     force = np.linalg.norm(np.stack([column(rows, k) for k in ("fx", "fy", "fz")], axis=1), axis=1)
-    alpha = np.abs(np.gradient(np.gradient(np.unwrap(np.radians(column(rows, "rx"))), t), t))
-    later = t > t[0] + 0.2
-    assert np.max(force[later & (alpha < 5.0)]) < 1.0
-    assert np.max(force[later]) < 3.0
+    assert np.max(force) < 1.0, np.max(force)
     assert along_contour(rows[-1:])[0] == pytest.approx(300.0, abs=0.6)
     assert rows[-1]["status"] == "EndReached"
 

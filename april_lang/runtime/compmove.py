@@ -17,11 +17,11 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from april_lang.runtime import damping, frames, proximity_governor, stability, stall
+from april_lang.runtime import damping, frames, stability, stall
 from april_lang.runtime.approach import LineCap
 from april_lang.runtime.force_loop import ForceLoop
+from april_lang.runtime.proximity_bounds import CorrectionBounds
 from april_lang.runtime.values import (
-    IR_SENSORS,
     NO_ECHO,
     After,
     Distances,
@@ -130,8 +130,10 @@ class CompMove:
             )
             self.compliant = damping.compliant_axes(self.matrix, self.setpoint)
             self.law, self.setpoint0 = damping.masked(self.matrix, self.setpoint)  # C, Und left out
-        # the default C's governor (proximity_governor.py); a program's own C is the paper's law
-        self.prox = None if sensor == Sensor.ForceSensor or robot.correction_c else self.prox_governor()
+        # the default C's bounds (proximity_bounds.py); a program's own C is the paper's law
+        self.prox_bounds = (
+            None if sensor == Sensor.ForceSensor or robot.correction_c else CorrectionBounds(robot.period_s)
+        )
         self.free = (~self.compliant).tolist()  # the axes the nominal velocity drives
         self.to_flange = flange_twist_matrix(ref)
         self.joint_low = robot.lower + JOINT_MARGIN
@@ -155,19 +157,6 @@ class CompMove:
         self.load_mass, self.load_com = tool.mass, tool.com
         self.com_in_flange = in_flange[:3, 3] * frames.MM + in_flange[:3, :3] @ tool.com  # m
         self.sensor_rot_t = in_flange[:3, :3].T
-
-    def prox_governor(self) -> proximity_governor.ProximityGovernor:
-        robot, backend = self.robot, self.robot.backend
-        used = [i for i in range(self.law.shape[1]) if self.law[:, i].any()]
-        beams = proximity_governor.beams_of(backend.ir_frames(), list(IR_SENSORS), used, self.ref)
-        return proximity_governor.ProximityGovernor(
-            self.law,
-            self.setpoint0,
-            beams,
-            robot.period_s,
-            robot.approach.solids,
-            robot.prox_reader.max_range_mm,
-        )
 
     def check_reach(self) -> tuple[Status, str] | None:
         """OutOfReach / JointLimit for the target, before moving."""
@@ -236,8 +225,6 @@ class CompMove:
                 seen = self.force.watch(out[12:18], broke)
                 if seen is not None:
                     return robot.safety_stop(Status.Unstable, self.force.unstable_message(seen))
-            elif self.prox is not None:  # near a change of face under the beams: slower
-                nominal = self.prox.pace(nominal, flange_m, flange_m[:3, :3] @ self.ref[:3, :3])
             ended = self.ended(self.end, error, fc, ir)
             if ended is not None:
                 backend.hold()
@@ -253,8 +240,6 @@ class CompMove:
             else:
                 feedforward, correction = ZERO_TWIST, self.proximity_correction(ir)
             xc = self.velocity(nominal, feedforward, correction)
-            if self.prox is not None:
-                self.prox.commanded(xc)
             goal = self.to_world(rows, to_flange.dot(np.array(xc)).tolist())
             robot.steps += 1
             for _ in range(ticks):  # Robot.end_period_interpolated, inlined: the filter's ticks
@@ -364,12 +349,12 @@ class CompMove:
         ]
 
     def proximity_correction(self, ir: np.ndarray | None) -> list[float]:
-        """C·(Dd − Dc) with Und left out; no echo counts as the end of the range."""
+        """C·(Dd − Dc) with Und left out; no echo counts as the end of the range; the default C's
+        change per second bounded (proximity_bounds.py)."""
         assert ir is not None
-        if self.prox is not None:  # the default C: through its governor
-            return self.prox.correction(ir)
         seen = np.minimum(ir, self.robot.prox_reader.max_range_mm)
-        return (self.law @ (self.setpoint0 - seen)).tolist()
+        dx = (self.law @ (self.setpoint0 - seen)).tolist()
+        return dx if self.prox_bounds is None else self.prox_bounds.bound(dx)
 
     @staticmethod
     def velocity(nominal: list[float], feedforward: list[float], correction: list[float]) -> list[float]:
