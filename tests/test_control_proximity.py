@@ -99,3 +99,22 @@ def test_a_program_s_own_c_is_the_paper_s_law(cell):
     law = own.matrix() @ np.nan_to_num(np.array(setpoint.array()) - np.minimum(ir, 40.0), nan=0.0)
     np.testing.assert_allclose(move.proximity_correction(ir), [0.0, 0.0, law[2], 0.0, 0.0, 0.0])
     robot.close()
+
+
+def test_the_sensor_itself_reads_an_edge_millimetres_off(cell):
+    """Why Table 1(b)'s largest-error goal is not the loop's to meet (docs/control.md, Table 1(b)
+    through the corners): the gripper set level 10 mm over the flat, nothing stepped, LF's axis
+    0.25 mm before and at the concave corner (y = 60 mm). The distance is 10 mm at both; the
+    reading jumps by 6.9 mm."""
+    robot = Robot(cell, period_ms=28, seed=1)
+    robot.equip("none")
+    ref = robot.tool_ref()
+    robot.tool(ref)
+    readings = []
+    for y in (47.25, 47.5):  # the gripper's centre; LF is 12.5 mm ahead of it
+        q = robot.solve_ik(on_contour(robot, y, D) @ np.linalg.inv(ref), robot.q_set)
+        cell.reset_joints(q)
+        readings.append(robot.prox_reader.distances(cell.read_ir())[1])
+    robot.close()
+    assert abs(readings[0] - D) < 0.3
+    assert readings[1] - D > 4.0, readings
