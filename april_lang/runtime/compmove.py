@@ -20,6 +20,7 @@ import numpy as np
 from april_lang.runtime import damping, frames, stability, stall
 from april_lang.runtime.approach import LineCap
 from april_lang.runtime.force_loop import ForceLoop
+from april_lang.runtime.proximity_bounds import CorrectionBounds
 from april_lang.runtime.values import (
     NO_ECHO,
     After,
@@ -129,6 +130,10 @@ class CompMove:
             )
             self.compliant = damping.compliant_axes(self.matrix, self.setpoint)
             self.law, self.setpoint0 = damping.masked(self.matrix, self.setpoint)  # C, Und left out
+        # the default C's bounds (proximity_bounds.py); a program's own C is the paper's law
+        self.prox_bounds = (
+            None if sensor == Sensor.ForceSensor or robot.correction_c else CorrectionBounds(robot.period_s)
+        )
         self.free = (~self.compliant).tolist()  # the axes the nominal velocity drives
         self.to_flange = flange_twist_matrix(ref)
         self.joint_low = robot.lower + JOINT_MARGIN
@@ -344,10 +349,12 @@ class CompMove:
         ]
 
     def proximity_correction(self, ir: np.ndarray | None) -> list[float]:
-        """C·(Dd − Dc) with Und left out; no echo counts as the end of the range."""
+        """C·(Dd − Dc) with Und left out; no echo counts as the end of the range; the default C's
+        change per second bounded (proximity_bounds.py)."""
         assert ir is not None
         seen = np.minimum(ir, self.robot.prox_reader.max_range_mm)
-        return (self.law @ (self.setpoint0 - seen)).tolist()
+        dx = (self.law @ (self.setpoint0 - seen)).tolist()
+        return dx if self.prox_bounds is None else self.prox_bounds.bound(dx)
 
     @staticmethod
     def velocity(nominal: list[float], feedforward: list[float], correction: list[float]) -> list[float]:
