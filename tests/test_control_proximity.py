@@ -90,10 +90,10 @@ def test_a_program_s_own_c_is_the_paper_s_law(cell):
     robot, ref = gripper_robot(cell)
     setpoint = Distances((D, D, UND, UND, UND, UND))
     target = on_contour(robot, 55.0, D)
-    assert CompMove(robot, Sensor.ProxSensor, ref, target, setpoint, Reached(1)).prox_bounds is not None
+    assert CompMove(robot.control, Sensor.ProxSensor, ref, target, setpoint, Reached(1)).prox_bounds is not None
     own = Correction.zero().with_entry(2, 0, -damping.C_Z).with_entry(2, 1, -damping.C_Z)
     robot.correction(own)
-    move = CompMove(robot, Sensor.ProxSensor, ref, target, setpoint, Reached(1))
+    move = CompMove(robot.control, Sensor.ProxSensor, ref, target, setpoint, Reached(1))
     assert move.prox_bounds is None
     ir = np.array([40.0, 25.0, 40.0, 40.0, 40.0, 40.0])
     law = own.matrix() @ np.nan_to_num(np.array(setpoint.array()) - np.minimum(ir, 40.0), nan=0.0)
@@ -112,9 +112,9 @@ def test_the_sensor_itself_reads_an_edge_millimetres_off(cell):
     robot.tool(ref)
     readings = []
     for y in (47.25, 47.5):  # the gripper's centre; LF is 12.5 mm ahead of it
-        q = robot.solve_ik(on_contour(robot, y, D) @ np.linalg.inv(ref), robot.q_set)
+        q = robot.control.solve_ik(on_contour(robot, y, D) @ np.linalg.inv(ref), robot.control.q_set)
         cell.reset_joints(q)
-        readings.append(robot.prox_reader.distances(cell.read_ir())[1])
+        readings.append(robot.control.prox_reader.distances(cell.read_ir())[1])
     robot.close()
     assert abs(readings[0] - D) < 0.3
     assert readings[1] - D > 4.0, readings

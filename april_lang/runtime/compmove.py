@@ -8,7 +8,7 @@ Each period (docs/reference.md, paper §3.2):
   5. Ẋc = Ẋd + ΔẊc, taken to the world by rQc and moved from the compliance frame's
      origin to the flange's, sent on the ALTER channel (command_cartesian_velocity).
 Before that, each period checks the end condition and the safety conditions:
-over-force (Robot.check_force), contact loss, joint limits.
+over-force (Controller.check_force), contact loss, joint limits.
 """
 
 from __future__ import annotations
@@ -178,7 +178,7 @@ class CompMove:
         numpy's per-call cost dominates on 3- and 6-vectors."""
         robot, backend = self.robot, self.robot.backend
         period, tick = robot.period_s, backend.tick
-        ticks = max(1, int(round(period / tick)))  # as Robot.end_period_interpolated steps
+        ticks = max(1, int(round(period / tick)))  # as Controller.end_period_interpolated steps
         self.tick, self.twist_gain = tick, min(1.0, tick / TWIST_SMOOTHING)
         self.command = backend.command_cartesian_velocity
         window = backend.inertia_window()
@@ -242,7 +242,7 @@ class CompMove:
             xc = self.velocity(nominal, feedforward, correction)
             goal = self.to_world(rows, to_flange.dot(np.array(xc)).tolist())
             robot.steps += 1
-            for _ in range(ticks):  # Robot.end_period_interpolated, inlined: the filter's ticks
+            for _ in range(ticks):  # Controller.end_period_interpolated, inlined: the filter's ticks
                 self.ramp_twist(goal)
                 backend.step(tick)
             self.elapsed += period
