@@ -90,7 +90,8 @@ def test_a_program_s_own_c_is_the_paper_s_law(cell):
     robot, ref = gripper_robot(cell)
     setpoint = Distances((D, D, UND, UND, UND, UND))
     target = on_contour(robot, 55.0, D)
-    assert CompMove(robot.control, Sensor.ProxSensor, ref, target, setpoint, Reached(1)).prox_bounds is not None
+    default = CompMove(robot.control, Sensor.ProxSensor, ref, target, setpoint, Reached(1))
+    assert default.prox_bounds is not None
     own = Correction.zero().with_entry(2, 0, -damping.C_Z).with_entry(2, 1, -damping.C_Z)
     robot.correction(own)
     move = CompMove(robot.control, Sensor.ProxSensor, ref, target, setpoint, Reached(1))
