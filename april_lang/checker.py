@@ -955,7 +955,10 @@ class Checker:
         )
         return ERROR
 
-    def record_fields(self, fields: list, rec: T.Record) -> None:
+    def record_fields(self, fields: list, rec: T.Record, layout: list | None = None) -> None:
+        """Declares the fields of a field list sequence in rec (variant parts flattened) and
+        lays them out in layout (rec's own by default: names, and variant parts as T.Variants)."""
+        items = rec.layout if layout is None else layout
         for fl in fields:
             if isinstance(fl, A.FieldList):
                 t = self.type_expr(fl.typ)
@@ -964,18 +967,27 @@ class Checker:
                         self.error(n.pos, f"field {n.name} is declared twice")
                         continue
                     rec.fields[n.name] = T.RecordField(n.name, t, len(rec.fields))
+                    items.append(n.name)
             elif isinstance(fl, A.VariantPart):
-                tag_t = self.named_type(fl.tag_type)
-                if fl.tag is not None:
-                    rec.fields[fl.tag.name] = T.RecordField(fl.tag.name, tag_t, len(rec.fields))
-                for labels, flist in fl.variants:
-                    for lab in labels:
-                        self.value_expr(lab.lo)
-                        if lab.hi is not None:
-                            self.value_expr(lab.hi)
-                    self.record_fields(flist, rec)
-                if fl.else_fields:
-                    self.record_fields(fl.else_fields, rec)
+                self.variant_part(fl, rec, items)
+
+    def variant_part(self, fl: A.VariantPart, rec: T.Record, items: list[str | T.Variants]) -> None:
+        tag_t = self.named_type(fl.tag_type)
+        if fl.tag is not None:
+            rec.fields[fl.tag.name] = T.RecordField(fl.tag.name, tag_t, len(rec.fields))
+            items.append(fl.tag.name)
+        union = T.Variants()
+        items.append(union)
+        for labels, flist in fl.variants:
+            for lab in labels:
+                self.value_expr(lab.lo)
+                if lab.hi is not None:
+                    self.value_expr(lab.hi)
+            union.arms.append([])
+            self.record_fields(flist, rec, union.arms[-1])
+        if fl.else_fields:
+            union.arms.append([])
+            self.record_fields(fl.else_fields, rec, union.arms[-1])
 
     def formal_type(self, ft: A.FormalType) -> T.Type:
         t = self.named_type(ft.name)

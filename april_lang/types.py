@@ -94,10 +94,21 @@ class RecordField:
 
 
 @record(eq=False)
+class Variants:
+    """A record's variant part as gm2 lays it out: a C union of its arms (ELSE the last), each
+    arm a struct of its items (a field's name, or a nested variant part)."""
+
+    arms: list[list[str | Variants]] = field(default_factory=list)
+
+
+@record(eq=False)
 class Record(Type):
-    """``RECORD ... END``: its fields by name, in order (variant parts flattened)."""
+    """``RECORD ... END``: its fields by name, in order (variant parts flattened: each field is a
+    cell of its own), and their layout (``layout``: the names and variant parts in order; empty
+    means the fields one after another)."""
 
     fields: dict[str, RecordField] = field(default_factory=dict)
+    layout: list[str | Variants] = field(default_factory=list)
 
     def describe(self) -> str:
         return "RECORD"
@@ -315,17 +326,45 @@ def type_align(t: Type) -> int:
 
 
 def record_layout(r: Record) -> tuple[list[int], int]:
-    """The offset of each field of r and r's size, fields aligned and the size rounded up to the
-    record's alignment as gm2 (C) lays them out (a variant's fields follow each other here)."""
-    offsets: list[int] = []
-    at, align = 0, 1
-    for f in r.fields.values():
-        a = type_align(f.type)
+    """The offset of each field of r (in the order of r.fields) and r's size, as gm2 (C) lays
+    them out: fields aligned, a variant part a union of structs (its arms overlaid, each padded
+    to its alignment), the size rounded up to the record's alignment."""
+    at: dict[str, int] = {}
+    size, align = _struct_layout(r.layout or list(r.fields), r, at, 0)
+    return [at[n] for n in r.fields], (size + align - 1) // align * align
+
+
+def _struct_layout(items: list[str | Variants], r: Record, at: dict[str, int], base: int) -> tuple[int, int]:
+    """Lays items out as a C struct from offset base (recording each field's offset in at):
+    the struct's size (unpadded) and alignment."""
+    end, align = 0, 1
+    for item in items:
+        if isinstance(item, Variants):
+            size, a = _union_layout(item, r, at, base + _aligned(end, _union_align(item, r)))
+        else:
+            t = r.fields[item].type
+            a, size = type_align(t), type_size(t)
+            at[item] = base + _aligned(end, a)
         align = max(align, a)
-        at = (at + a - 1) // a * a
-        offsets.append(at)
-        at += type_size(f.type)
-    return offsets, (at + align - 1) // align * align
+        end = _aligned(end, a) + size
+    return end, align
+
+
+def _union_layout(v: Variants, r: Record, at: dict[str, int], base: int) -> tuple[int, int]:
+    """Lays a variant part's arms over each other from offset base: the union's size and alignment."""
+    size, align = 0, 1
+    for arm in v.arms:
+        s, a = _struct_layout(arm, r, at, base)
+        size, align = max(size, _aligned(s, a)), max(align, a)
+    return _aligned(size, align), align
+
+
+def _union_align(v: Variants, r: Record) -> int:
+    return max((_struct_layout(arm, r, {}, 0)[1] for arm in v.arms), default=1)
+
+
+def _aligned(n: int, a: int) -> int:
+    return (n + a - 1) // a * a
 
 
 def kind_of_basic(t: Type) -> str:
@@ -356,8 +395,9 @@ def byte_layout(t: Type) -> Any:
     formal (PIM: any value may be): ("i", n) a whole number, CHAR, BOOLEAN, enumeration, set,
     WORD or BYTE of n bytes (little-endian, as gm2 on x86-64), ("f", n) a REAL (IEEE double) or
     a LONGREAL (x87 extended in 16 bytes), ("A", elem) an array, ("R", fields, offsets, size) a
-    record laid out as type_size counts it (padding 0); None for pointers, procedures and opaque
-    values, whose bytes are no one's business here."""
+    record laid out as type_size counts it (padding 0; the arms of a variant part overlaid,
+    their bytes or-ed); None for pointers, procedures and opaque values, whose bytes are no
+    one's business here."""
     b = base_of(t)
     if isinstance(b, Array):
         inner = byte_layout(b.elem)

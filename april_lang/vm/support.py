@@ -177,8 +177,8 @@ def to_bytes(layout: Any, v: Any) -> list[int]:
     _, fields, offsets, size = layout
     rec = [0] * size
     for part, at, x in zip(fields, offsets, v, strict=True):
-        b = to_bytes(part, x)
-        rec[at : at + len(b)] = b
+        for i, byte in enumerate(to_bytes(part, x), at):
+            rec[i] |= byte  # the arms of a variant part overlap: an arm never written is zeros
     return rec
 
 
