@@ -775,7 +775,7 @@ class Checker:
                 # checked, so that the target may name it (no cycle: a pointer is one word)
                 ptr = T.Pointer(d.name.name, None)
                 sym.type = d.typ.type = ptr
-                ptr.target = self.type_expr(d.typ.target)
+                self.pending_pointers.append((ptr, d.typ.target, self.scope))
                 return
             t = self.type_expr(d.typ, d.name.name)
             sym.type = t
@@ -793,15 +793,26 @@ class Checker:
             self.error(d.pos, "a procedure heading without body belongs in a definition module")
 
     def resolve_pointers(self) -> None:
-        for ptr, named, scope in self.pending_pointers:
-            sym = self.lookup_qual(named.name, scope)
-            if isinstance(sym, TypeSym):
-                ptr.target = sym.type
-                named.type = sym.type
-            else:
-                self.error(named.pos, f"undeclared type {'.'.join(named.name.parts)}")
-                ptr.target = ERROR
-        self.pending_pointers = []
+        """The targets of the section's pointer types: named ones looked up, inline ones checked
+        (in the scope of the pointer's declaration; they may declare pointers in turn)."""
+        while self.pending_pointers:
+            pending, self.pending_pointers = self.pending_pointers, []
+            for ptr, target, scope in pending:
+                if isinstance(target, A.NamedType):
+                    self.named_target(ptr, target, scope)
+                else:
+                    saved, self.scope = self.scope, scope
+                    ptr.target = self.type_expr(target)
+                    self.scope = saved
+
+    def named_target(self, ptr: T.Pointer, named: A.NamedType, scope: Scope) -> None:
+        sym = self.lookup_qual(named.name, scope)
+        if isinstance(sym, TypeSym):
+            ptr.target = sym.type
+            named.type = sym.type
+        else:
+            self.error(named.pos, f"undeclared type {'.'.join(named.name.parts)}")
+            ptr.target = ERROR
 
     def unknown_name_hint(self, name: str) -> str:
         """ "; did you mean ...?" or which library module exports name (april_lang/suggest.py)."""
@@ -939,7 +950,10 @@ class Checker:
                     # A forward reference: resolved at the end of the declaration section.
                     self.pending_pointers.append((ptr, te.target, self.scope))
             else:
-                ptr.target = self.type_expr(te.target)
+                # checked at the end of the declaration section too: it may name types declared
+                # after it, or types being declared (a = ARRAY [0..2] OF p; p = POINTER TO
+                # RECORD f: a END: no cycle, a pointer is one word)
+                self.pending_pointers.append((ptr, te.target, self.scope))
             return ptr
         if isinstance(te, A.ProcType):
             params = [T.Param(is_var, self.formal_type(ft)) for is_var, ft in te.params]
