@@ -752,7 +752,7 @@ class Checker:
     def declaration_of(self, d: A.Decl) -> None:
         if isinstance(d, A.ConstDecl):
             t = self.value_expr(d.value)
-            if d.value.const_value is None and t is not T.NILTYPE and t is not ERROR:
+            if d.value.const_value is None and not is_nil(d.value) and t is not ERROR:
                 self.error(d.value.pos, "constant expression expected")
             self.declare(d.name.name, ConstSym(d.name.name, d.name.pos, t, d.value.const_value), d.name.pos)
         elif isinstance(d, A.TypeDecl):
@@ -1638,7 +1638,7 @@ class Checker:
             self.error(node.pos, f"cannot convert {type_name(at)} to {type_name(dst)}")
             return ERROR
         if kind == "nil":
-            return T.NILTYPE  # P(NIL): NIL, usable where a P is (a constant too)
+            return dst  # P(NIL): NIL as a P (a constant too; bar^ of CONST bar = P(NIL) compiles)
         v = arg.const_value
         if kind == "value" and v is None and type_size(dst) != type_size(at):
             self.error(  # a cast keeps the bits (gm2: "can only CAST objects of the same size")
@@ -2040,3 +2040,15 @@ def describe_expr(e: A.Expr) -> str:
     if isinstance(e, A.Field):
         return f"{describe_expr(e.base)}.{e.name}"
     return "expression"
+
+
+def is_nil(e: A.Expr) -> bool:
+    """e is NIL, as a constant: NIL itself, a type transfer P(NIL), or a constant declared so."""
+    if e.type is T.NILTYPE:
+        return True
+    if isinstance(e, A.Call) and e.call_kind == "transfer" and len(e.args) == 1:
+        return is_nil(e.args[0])
+    sym = getattr(e, "symbol", None)
+    if not isinstance(sym, ConstSym) or sym.value is not None:
+        return False
+    return T.is_pointer(sym.type) or isinstance(T.base_of(sym.type), T.ProcType | T.Opaque)

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from april_lang import ast as A
 from april_lang import types as T
-from april_lang.checker import ModuleInfo, UnitInfo, WithField
+from april_lang.checker import ModuleInfo, UnitInfo, WithField, is_nil
 from april_lang.chunk import Code, NativeProc, Program
 from april_lang.gc_pause import collector_paused
 from april_lang.standard import STANDARD
@@ -407,7 +407,7 @@ class Compiler:
         saved = self.pos
         self.pos = e.pos
         v = e.const_value
-        if v is not None or e.type is T.NILTYPE:
+        if v is not None or e.type is T.NILTYPE or is_nil(e):
             if isinstance(v, str):
                 if len(v) == 1 and not isinstance(e.type, T.StringType):
                     v = ord(v)
@@ -529,7 +529,8 @@ class Compiler:
         callee: Any = getattr(func, "symbol", None)  # a procedure called by name (Name, or a module's Field)
         if kind == "transfer":
             self.expr(args[0])
-            self.transfer(args[0].type, callee.type, node.pos)
+            if not is_nil(args[0]):  # (P(NIL) is NIL)
+                self.transfer(args[0].type, callee.type, node.pos)
             return
         ptype = T.base_of(func.type)
         assert isinstance(ptype, T.ProcType)
