@@ -1079,8 +1079,6 @@ class Checker:
             b = b.full
         if a is b or a is ERROR or b is ERROR:
             return True
-        if isinstance(a, T.Basic) and isinstance(b, T.Basic) and a.kind == b.kind and a.kind == "real":
-            return True  # REAL = LONGREAL (both 64-bit here); LONGINT is not INTEGER (as in gm2)
         if isinstance(a, T.OpenArray) and isinstance(b, T.OpenArray):
             return self.same(a.elem, b.elem)
         return False
@@ -1133,8 +1131,8 @@ class Checker:
         kv = bv.kind if isinstance(bv, T.Basic) else ""
         if kt in ("int", "card", "long", "zz") and kv in ("int", "card", "long", "zz"):
             return True  # INTEGER, CARDINAL and LONGINT are assignment compatible (PIM, gm2)
-        if kt == "real" and kv == "rr":
-            return True
+        if kt == "real" and kv in ("rr", "real"):
+            return True  # REAL and LONGREAL are assignment compatible, not the same type (gm2)
         if kt == "real" and bv is T.ZZ and expr is not None and expr.const_value is not None:
             return True  # the APRIL rule
         if bt is T.CHAR and isinstance(value, T.StringType) and value.length <= 1:
@@ -1415,6 +1413,8 @@ class Checker:
                 e.const_value = bool((rv >> (lv - st.lo)) & 1) if lv >= st.lo else False
             return T.BOOLEAN
         common = self.expr_compatible(lt, rt)
+        if common is None and op in ("=", "#") and T.is_real(lt) and T.is_real(rt):
+            common = T.base_of(lt)  # REAL and LONGREAL are compared by = and # (gm2), no more
         if common is None:
             self.error(
                 e.pos, f"type mismatch: operands of {op} have types {type_name(lt)} and {type_name(rt)}"
