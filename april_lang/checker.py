@@ -1081,6 +1081,8 @@ class Checker:
             return True
         if isinstance(a, T.OpenArray) and isinstance(b, T.OpenArray):
             return self.same(a.elem, b.elem)
+        if isinstance(a, T.Array) and isinstance(b, T.Array):
+            return same_shape(a, b) and self.same(a.elem, b.elem)
         return False
 
     def expr_compatible(self, a: T.Type, b: T.Type) -> T.Type | None:
@@ -2052,3 +2054,12 @@ def is_nil(e: A.Expr) -> bool:
     if not isinstance(sym, ConstSym) or sym.value is not None:
         return False
     return T.is_pointer(sym.type) or isinstance(T.base_of(sym.type), T.ProcType | T.Opaque)
+
+
+def same_shape(a: T.Array, b: T.Array) -> bool:
+    """Two array types gm2 takes for one (assignment, parameters, VAR too): the same bounds over
+    index types of one kind (ARRAY [0..1] OF REAL and another ARRAY [0..1] OF REAL declared apart)."""
+    if a.lo != b.lo or a.length != b.length:
+        return False
+    ia, ib = T.base_of(a.index), T.base_of(b.index)
+    return ia is ib or (T.is_integer(ia) and T.is_integer(ib))
