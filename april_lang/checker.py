@@ -165,7 +165,7 @@ class Checker:
         self.loop_depth = 0
         self.withs: list[tuple[T.Record, VarSym]] = []
         self.imported_storage: set[str] = set()
-        self.pending_pointers: list[tuple[T.Pointer, A.NamedType, Scope]] = []
+        self.pending_pointers: list[tuple[T.Pointer, A.TypeExpr, Scope]] = []
         # Separate modules: where user modules are found, the file being checked (None: the
         # program's own), the definitions being read (an import cycle among them is an error),
         # the module whose implementation is being checked, and the opaque types it reveals.

@@ -91,6 +91,7 @@ OPCODES: dict[str, tuple[str, str]] = {
         "whole number -> the same bits as a bits-wide word, signed or not (type transfer)",
     ),
     "TO_ADDR": ("key", "pointer to the type numbered key -> ADDRESS (SYSTEM)"),
+    "CELL": ("", "container, index of a scalar variable -> what a pointer to it holds (ADR)"),
     "FROM_ADDR": ("k", "ADDRESS -> pointer to the type of constant k, checked (SYSTEM)"),
     "ADDR_OBJ": ("", "ADDRESS -> what it points to, for = and #"),
     "JUMP": ("target", "continue at target"),

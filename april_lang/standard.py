@@ -251,17 +251,19 @@ def check_adr(c: Checker, node: StdCall, args: list[A.Expr]) -> T.Type:
     t = c.value_expr(args[0])
     if t is ERROR:
         return ERROR
-    if not c.is_variable(args[0]) or not isinstance(T.base_of(t), T.Array | T.Record):
-        c.error(
-            args[0].pos, "ADR needs an array or record variable (APRIL gives no address of anything else)"
-        )
+    if not c.is_variable(args[0]) or isinstance(t, T.OpenArray):
+        c.error(args[0].pos, "ADR needs a variable (APRIL gives no address of a constant or an open array)")
         return ERROR
     c.mark_written(args[0], addressed=True)
     return T.ADDRESS
 
 
 def compile_adr(g: Compiler, node: StdCall, args: list[A.Expr]) -> None:
-    g.expr(args[0])  # (an array or record: the list that holds it, not a copy)
+    if T.is_aggregate(args[0].type):
+        g.expr(args[0])  # (an array or record: the list that holds it, not a copy)
+    else:
+        g.reference(args[0])  # a scalar: its cell (vm Cell), read and written as p^
+        g.emit("CELL", pos=node.pos)
     g.emit("TO_ADDR", g.type_key(args[0].type), pos=node.pos)
 
 

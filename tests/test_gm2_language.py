@@ -83,6 +83,7 @@ OTHER_TYPE = "runtime error: the ADDRESS points to a value of another type"
         ('ALLOCATE(a, 1); c := a; r := a; WriteString("no")', f"8:27: {OTHER_TYPE}"),
         ('ALLOCATE(a, 4); r := a; WriteString("no")', "8:19: runtime error: the ADDRESS is a block of 4"),
         ('r := ADR(x); WriteString("no")', f"8:3: {OTHER_TYPE}"),
+        ('c := ADR(x[1]); WriteString("no")', f"8:3: {OTHER_TYPE}"),  # an INTEGER read as a CHAR
     ],
 )
 def test_an_address_becomes_a_pointer_only_of_its_own_type(body, message, tmp_path):
@@ -94,8 +95,8 @@ def test_an_address_becomes_a_pointer_only_of_its_own_type(body, message, tmp_pa
 @pytest.mark.parametrize(
     ("body", "message"),
     [
-        ("a := ADR(a)", "8:12: error: ADR needs an array or record variable"),  # gm2 gives any address
-        ("a := ADR(x[1])", "8:12: error: ADR needs an array or record variable"),
+        ("a := ADR(5)", "8:12: error: ADR needs a variable"),  # gm2 gives an address of the constant
+        ('a := ADR("ab")', "8:12: error: ADR needs a variable"),
         ("a := a + 1", "8:8: error: type mismatch: operands of + have types ADDRESS and"),  # no arithmetic
         ("x[0] := CARDINAL(a)", "8:11: error: cannot convert ADDRESS to CARDINAL"),
         ("x[0] := INTEGER(r)", "8:11: error: cannot convert PR to INTEGER"),

@@ -77,6 +77,11 @@ class ExpressionOps(Emitter):
         self.push(self.temp(f"AddrRef({c}, {i}, K[{a}])"))
         self.push("0")
 
+    def op_CELL(self, a: Any, b: Any) -> None:
+        i = self.pop()
+        c = self.pop()
+        self.push(self.temp(f"f_cell({c}, {i})"))
+
     def op_LOAD_REF(self, a: Any, b: Any) -> None:
         i = self.pop()
         c = self.pop()

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import math
 import struct
+import sys
 
 from april_lang.errors import EXIT_RUNTIME, Halt
 from april_lang.stdlib.native import Address
@@ -234,6 +235,47 @@ class AddrRef:
 
     def __setitem__(self, _: int, a: Address | None) -> None:
         self.c[self.i] = f_from_addr(a, self.k)
+
+
+class Cell:
+    """What a pointer made from ADR of a scalar variable holds: the variable's cell, read and
+    written as a pointer's target is (``p^`` is ``target[0]``)."""
+
+    __slots__ = ("c", "i")
+
+    def __init__(self, c: Any, i: Any):
+        self.c, self.i = c, i
+
+    def __getitem__(self, _: int) -> Any:
+        return self.c[self.i]
+
+    def __setitem__(self, _: int, value: Any) -> None:
+        self.c[self.i] = value
+
+
+CELLS: dict[tuple[int, Any], Cell] = {}  # one Cell a variable: pointers to it compare by identity
+CELLS_LIMIT = [4096]
+
+
+def f_cell(c: Any, i: Any) -> Cell:
+    """The Cell of variable c[i], the same one for every ADR of it (pointers are compared by
+    identity). Cells no pointer holds any more are let go when there are many."""
+    key = (id(c), i)
+    cell = CELLS.get(key)
+    if cell is None or cell.c is not c:
+        if len(CELLS) >= CELLS_LIMIT[0]:
+            prune_cells()
+        cell = CELLS[key] = Cell(c, i)
+    return cell
+
+
+def prune_cells() -> None:
+    for key in list(CELLS):
+        cell = CELLS[key]
+        if sys.getrefcount(cell) <= 3:  # the dictionary's, cell's and getrefcount's argument's
+            del CELLS[key]
+    if len(CELLS) >= CELLS_LIMIT[0] // 2:
+        CELLS_LIMIT[0] *= 2
 
 
 class Ref:
