@@ -251,14 +251,24 @@ def check_adr(c: Checker, node: StdCall, args: list[A.Expr]) -> T.Type:
     t = c.value_expr(args[0])
     if t is ERROR:
         return ERROR
+    if isinstance(args[0].const_value, str):
+        return T.ADDRESS  # a string constant: the address of a copy of its characters and 0C
     if not c.is_variable(args[0]) or isinstance(t, T.OpenArray):
-        c.error(args[0].pos, "ADR needs a variable (APRIL gives no address of a constant or an open array)")
+        c.error(args[0].pos, "ADR needs a variable or a string (APRIL gives no address of other constants)")
         return ERROR
     c.mark_written(args[0], addressed=True)
     return T.ADDRESS
 
 
+STRING_TARGET = T.Array("string", T.CARDINAL, T.CHAR, 0, 0)  # what ADR of a string points to
+
+
 def compile_adr(g: Compiler, node: StdCall, args: list[A.Expr]) -> None:
+    v = args[0].const_value
+    if isinstance(v, str):
+        g.emit("STR_ARG", g.constant(v), pos=node.pos)  # (a pointer of no declared type matches it)
+        g.emit("TO_ADDR", g.type_key(STRING_TARGET), pos=node.pos)
+        return
     if T.is_aggregate(args[0].type):
         g.expr(args[0])  # (an array or record: the list that holds it, not a copy)
     else:

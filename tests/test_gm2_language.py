@@ -84,6 +84,7 @@ OTHER_TYPE = "runtime error: the ADDRESS points to a value of another type"
         ('ALLOCATE(a, 4); r := a; WriteString("no")', "8:19: runtime error: the ADDRESS is a block of 4"),
         ('r := ADR(x); WriteString("no")', f"8:3: {OTHER_TYPE}"),
         ('c := ADR(x[1]); WriteString("no")', f"8:3: {OTHER_TYPE}"),  # an INTEGER read as a CHAR
+        ('c := ADR("ab"); WriteString("no")', f"8:3: {OTHER_TYPE}"),  # a string's characters as one CHAR
     ],
 )
 def test_an_address_becomes_a_pointer_only_of_its_own_type(body, message, tmp_path):
@@ -95,8 +96,8 @@ def test_an_address_becomes_a_pointer_only_of_its_own_type(body, message, tmp_pa
 @pytest.mark.parametrize(
     ("body", "message"),
     [
-        ("a := ADR(5)", "8:12: error: ADR needs a variable"),  # gm2 gives an address of the constant
-        ('a := ADR("ab")', "8:12: error: ADR needs a variable"),
+        ("a := ADR(5)", "8:12: error: ADR needs a variable or a string"),  # gm2: an address of it
+        ("a := ADR(TRUE)", "8:12: error: ADR needs a variable or a string"),
         ("a := a + 1", "8:8: error: type mismatch: operands of + have types ADDRESS and"),  # no arithmetic
         ("x[0] := CARDINAL(a)", "8:11: error: cannot convert ADDRESS to CARDINAL"),
         ("x[0] := INTEGER(r)", "8:11: error: cannot convert PR to INTEGER"),
