@@ -426,6 +426,8 @@ def transfer_kind(dst: Type, src: Type) -> str | None:
     if is_pointer(bd) and is_pointer(bs):
         return "address"
     kinds = (bd, bs)
+    if (bd is WORD or bd is BYTE) and kind_of_basic(bs) == "zz":
+        return "bits"  # BYTE(0), WORD(-2): a whole-number constant's low bits (gm2)
     if any(isinstance(k, SetType) or k is WORD or k is BYTE for k in kinds):
         sizes = {type_size(k) for k in kinds}
         return "bits" if as_bits(bd) and as_bits(bs) and len(sizes) == 1 else None
