@@ -179,6 +179,8 @@ class Checker:
         self.with_implementations = True
         self.definitions: dict[str, Scope] = {}  # the scope of each user definition module read
         self.prefix = ""  # of procedure names: "Stacks." in module Stacks, "Inner." in a local module
+        self.scope_prefixes: dict[int, str] = {}  # the prefix in a scope that declares local modules
+        self.local_in_progress: set[tuple[int, str]] = set()  # local modules being checked, by scope
         self.in_module_body: str | None = None  # the local module whose body is being checked
         # The constant and type declarations being checked, as (scope, name): a use of one of
         # them inside its own declaration is a cycle (CONST a = b; b = a).
@@ -359,6 +361,17 @@ class Checker:
                         self.import_enum_constants(sym.type, outside.lookup)
             return
         modsym = outside.lookup(imp.module.name) if outside is not None else None
+        later = outside.pending.get(imp.module.name) if outside is not None else None
+        if not isinstance(modsym, ModuleSym) and isinstance(later, A.LocalModule) and outside is not None:
+            self.declare_on_demand(outside, later)  # a local module declared further down (gm2)
+            modsym = outside.lookup(imp.module.name)
+        if outside is not None and (id(outside), imp.module.name) in self.local_in_progress:
+            self.error(
+                imp.module.pos,
+                f"local modules {imp.module.name} and {self.scope.owner} import from each other "
+                "(APRIL checks one of them before the other)",
+            )
+            return
         if not isinstance(modsym, ModuleSym):
             modsym = self.load_module(imp.module.name, imp.module.pos)
         if modsym is None:
@@ -617,6 +630,8 @@ class Checker:
     def local_module(self, m: A.LocalModule) -> None:
         """A local module: only what it imports is visible inside, only what it exports outside."""
         outside = self.scope
+        self.scope_prefixes[id(outside)] = self.prefix  # (a later local module it imports from)
+        self.local_in_progress.add((id(outside), m.name.name))
         scope = Scope(f"{m.name.name}", outside.level, self.universe)
         scope.share_frame(outside)
         saved = (self.scope, self.prefix, self.loop_depth, self.withs, self.pending_pointers)
@@ -637,6 +652,7 @@ class Checker:
                 continue
             modsym.exports[n.name] = sym
         self.scope, self.prefix, self.loop_depth, self.withs, self.pending_pointers = saved
+        self.local_in_progress.discard((id(outside), m.name.name))
         self.declare(m.name.name, modsym, m.name.pos)
         if not m.qualified:
             for n in m.exports:
@@ -676,6 +692,8 @@ class Checker:
                 for earlier in decls[:i]:
                     if isinstance(earlier, A.ProcDecl) and earlier.heading.name.name in imported:
                         self.proc_decl_heading(earlier)
+                if self.scope.pending.get(d.name.name) is d:
+                    del self.scope.pending[d.name.name]
                 self.local_module(d)
             elif not isinstance(d, A.ProcDecl):
                 self.declaration(d)
@@ -697,6 +715,8 @@ class Checker:
             if isinstance(d, A.ConstDecl) or (isinstance(d, A.TypeDecl) and d.typ is not None):
                 for name in declared_names(d):
                     pending.setdefault(name, d)
+            elif isinstance(d, A.LocalModule):
+                pending.setdefault(d.name.name, d)  # (for an earlier local module importing from it)
 
     def declare_on_demand(self, scope: Scope, decl: A.Decl) -> None:
         """A pending declaration of scope, checked now because a name it declares is used."""
@@ -735,6 +755,13 @@ class Checker:
             self.scope = saved
 
     def declaration(self, d: A.Decl) -> None:
+        if isinstance(d, A.LocalModule):  # declared on demand: FROM M IMPORT in an earlier one
+            if self.scope.pending.get(d.name.name) is d:
+                del self.scope.pending[d.name.name]
+            saved, self.prefix = self.prefix, self.scope_prefixes.get(id(self.scope), self.prefix)
+            self.local_module(d)
+            self.prefix = saved
+            return
         if isinstance(d, A.ConstDecl | A.TypeDecl):
             pending = self.scope.pending
             for name in declared_names(d):

@@ -173,3 +173,28 @@ def test_a_var_address_formal_stores_back_only_a_pointer_of_the_variables_type(t
     status, out, err = april("run", source, tmp_path)
     assert (status, out) == (3, ""), err
     assert err.startswith(f"{tmp_path / 't.mod'}:9:3: {OTHER_TYPE}"), err
+
+
+MUTUAL_LOCAL = """MODULE t;
+MODULE b;
+  FROM a IMPORT x;
+  EXPORT y;
+  VAR y: INTEGER;
+END b;
+MODULE a;
+  FROM b IMPORT y;
+  EXPORT x;
+  VAR x: INTEGER;
+END a;
+BEGIN
+END t.
+"""
+
+
+def test_local_modules_importing_from_each_other_are_a_positioned_error(tmp_path):
+    # gm2 12 accepts them; APRIL checks a local module before the one that imports from it
+    status, _, err = april("check", MUTUAL_LOCAL, tmp_path)
+    assert status == 1
+    first = f"{tmp_path / 't.mod'}:8:8: error: local modules b and a import from each other"
+    assert err.startswith(first), err
+    assert "Traceback" not in err
