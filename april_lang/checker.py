@@ -92,6 +92,7 @@ class _FileContext:
     prefix: str
     implementing: str | None
     pending_pointers: list
+    local_stack: list
 
 
 def universe() -> Scope:
@@ -181,6 +182,7 @@ class Checker:
         self.prefix = ""  # of procedure names: "Stacks." in module Stacks, "Inner." in a local module
         self.scope_prefixes: dict[int, str] = {}  # the prefix in a scope that declares local modules
         self.local_in_progress: set[tuple[int, str]] = set()  # local modules being checked, by scope
+        self.local_stack: list[tuple[A.LocalModule, Scope]] = []  # and the scopes around them
         self.in_module_body: str | None = None  # the local module whose body is being checked
         # The constant and type declarations being checked, as (scope, name): a use of one of
         # them inside its own declaration is a cycle (CONST a = b; b = a).
@@ -419,18 +421,20 @@ class Checker:
             self.prefix,
             self.implementing,
             self.pending_pointers,
+            self.local_stack,
         )
         assert self.info is not None
         scope.share_frame(self.info.scope)
         self.scope, self.proc, self.file, self.source = scope, None, file, source
         self.loop_depth, self.withs, self.prefix, self.implementing = 0, [], "", None
-        self.pending_pointers = []
+        self.pending_pointers, self.local_stack = [], []
         return saved
 
     def leave_file(self, saved: _FileContext) -> None:
         self.scope, self.proc, self.file, self.source = saved.scope, saved.proc, saved.file, saved.source
         self.loop_depth, self.withs, self.prefix = saved.loop_depth, saved.withs, saved.prefix
         self.implementing, self.pending_pointers = saved.implementing, saved.pending_pointers
+        self.local_stack = saved.local_stack
 
     def adopt(self, failure: CompileErrors, file: str, source: str) -> None:
         """The errors found parsing another file, under that file's name."""
@@ -591,8 +595,15 @@ class Checker:
             opaque.full = None
 
     def implements(self, d: A.ProcDecl) -> ProcSym | None:
-        """The procedure of the definition module that the declaration d gives a body."""
-        old = self.scope.symbols.get(d.heading.name.name)
+        """The procedure of the definition module that the declaration d gives a body: declared
+        in the implementation itself, or in a local module of it that exports the name (gm2)."""
+        name = d.heading.name.name
+        scope = self.scope
+        for m, outside in reversed(self.local_stack):
+            if m.qualified or name not in {n.name for n in m.exports}:
+                break
+            scope = outside  # exported unqualified into the scope around the local module
+        old = scope.symbols.get(name)
         if self.proc is None and isinstance(old, ProcSym) and old.decl is None:
             if self.implementing is not None and old.defined_in == self.implementing:
                 return old
@@ -632,6 +643,7 @@ class Checker:
         outside = self.scope
         self.scope_prefixes[id(outside)] = self.prefix  # (a later local module it imports from)
         self.local_in_progress.add((id(outside), m.name.name))
+        self.local_stack.append((m, outside))
         scope = Scope(f"{m.name.name}", outside.level, self.universe)
         scope.share_frame(outside)
         saved = (self.scope, self.prefix, self.loop_depth, self.withs, self.pending_pointers)
@@ -653,6 +665,7 @@ class Checker:
             modsym.exports[n.name] = sym
         self.scope, self.prefix, self.loop_depth, self.withs, self.pending_pointers = saved
         self.local_in_progress.discard((id(outside), m.name.name))
+        self.local_stack.pop()
         self.declare(m.name.name, modsym, m.name.pos)
         if not m.qualified:
             for n in m.exports:
@@ -1057,6 +1070,7 @@ class Checker:
             # The body of a procedure of the definition module: clients call the same symbol.
             self.match_heading(defined, d, ptype)
             defined.decl, d.symbol, defined.file = d, defined, self.file
+            self.scope.symbols.setdefault(h.name.name, defined)  # (a local module's, to export)
             d.impl_type = ptype  # the parameters as the implementation names them
             assert self.info is not None
             self.info.procs.append(defined)
