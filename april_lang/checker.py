@@ -1624,6 +1624,9 @@ class Checker:
                 self.error(node.pos, f"type transfer {sym.name}(...) takes one argument")
                 return ERROR
             return self.transfer(node, sym.type, args[0])
+        if isinstance(sym, ModuleSym):  # (its type is ERROR, with no error said yet)
+            self.error(func.pos, f"{describe_sym(sym)} is not a procedure")
+            ft = ERROR
         if ft is ERROR:
             for a in args:
                 self.expr(a)
@@ -1848,6 +1851,8 @@ class Checker:
         elif isinstance(s, A.ProcCall):
             t = self.expr(s.proc)
             sym = getattr(s.proc, "symbol", None)
+            if isinstance(sym, ModuleSym):  # (its type is ERROR, with no error said yet)
+                self.error(s.proc.pos, f"{describe_sym(sym)} is not a procedure")
             if t is ERROR and not isinstance(sym, StdProcSym):
                 for a in s.args or []:
                     self.expr(a)
