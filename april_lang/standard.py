@@ -63,6 +63,9 @@ def check_size(c: Checker, node: StdCall, args: list[A.Expr]) -> T.Type:
         if isinstance(T.base_of(t), T.OpenArray):
             c.error(args[0].pos, "SIZE of an open array is not a constant: use HIGH")
             return ERROR
+        if t is not ERROR and not c.is_variable(args[0]):
+            c.error(args[0].pos, "SIZE needs a type or a variable")  # SIZE(1): gm2 refuses it too
+            return ERROR
     else:
         t = c.type_arg(args[0])
     if t is ERROR:
