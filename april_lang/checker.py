@@ -1737,7 +1737,7 @@ class Checker:
                 return
             self.mark_written(a, addressed=True)
             if isinstance(p.type, T.OpenArray):
-                if not self.open_array_ok(p.type, at):
+                if not self.open_array_ok(p.type, at, var=True):
                     self.error(
                         a.pos, f"type mismatch: {what} expects {type_name(p.type)}, found {type_name(at)}"
                     )
@@ -1777,12 +1777,12 @@ class Checker:
             return False
         return isinstance(actual, T.StringType) or T.byte_layout(actual) is not None
 
-    def open_array_ok(self, formal: T.OpenArray, actual: T.Type) -> bool:
+    def open_array_ok(self, formal: T.OpenArray, actual: T.Type, var: bool = False) -> bool:
         ba = T.base_of(actual)
         if isinstance(actual, T.StringType):
-            return T.base_of(formal.elem) is T.CHAR
+            return T.base_of(formal.elem) is T.CHAR and not var
         if T.base_of(formal.elem) is T.CHAR and ba is T.CHAR:
-            return True
+            return not var  # a CHAR is a one-character string; a VAR formal needs an array (gm2)
         if isinstance(ba, T.Array | T.OpenArray):
             return self.same(formal.elem, ba.elem) or self.same(T.base_of(formal.elem), T.base_of(ba.elem))
         return False
