@@ -1737,7 +1737,7 @@ class Checker:
                 return
             self.mark_written(a, addressed=True)
             if isinstance(p.type, T.OpenArray):
-                if not self.open_array_ok(p.type, at, var=True):
+                if not (self.open_array_ok(p.type, at, var=True) or T.byte_cell_ok(p.type, at)):
                     self.error(
                         a.pos, f"type mismatch: {what} expects {type_name(p.type)}, found {type_name(at)}"
                     )

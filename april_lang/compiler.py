@@ -564,6 +564,10 @@ class Compiler:
         """Push one argument; returns how many stack entries it takes."""
         pt = p.type
         if p.is_var:
+            if T.byte_cell_ok(pt, a.type) and not native:
+                self.reference(a)  # a BYTE or CHAR variable as a VAR ARRAY OF BYTE of one element
+                self.emit("CELL_LIST", pos=a.pos)
+                return 1
             if T.is_aggregate(pt) or T.is_aggregate(a.type):
                 self.designator(a)
                 if native:

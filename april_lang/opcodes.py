@@ -92,6 +92,7 @@ OPCODES: dict[str, tuple[str, str]] = {
     ),
     "TO_ADDR": ("key", "pointer to the type numbered key -> ADDRESS (SYSTEM)"),
     "CELL": ("", "container, index of a scalar variable -> what a pointer to it holds (ADR)"),
+    "CELL_LIST": ("", "container, index of a one-byte variable -> an ARRAY OF BYTE of it, written through"),
     "FROM_ADDR": ("k", "ADDRESS -> pointer to the type of constant k, checked (SYSTEM)"),
     "ADDR_OBJ": ("", "ADDRESS -> what it points to, for = and #"),
     "JUMP": ("target", "continue at target"),

@@ -438,6 +438,16 @@ def transfer_kind(dst: Type, src: Type) -> str | None:
     return None
 
 
+def byte_cell_ok(formal: Type, actual: Type) -> bool:
+    """A variable of one byte (BYTE, CHAR) given to a VAR ARRAY OF BYTE formal: the formal is
+    that one byte, read and written through (PIM lets such a formal take any variable)."""
+    return (
+        isinstance(formal, OpenArray)
+        and base_of(formal.elem) is BYTE
+        and (base_of(actual) is BYTE or base_of(actual) is CHAR)
+    )
+
+
 def arith_kind(t: Type) -> str:
     """How arithmetic instructions compute on values of type t (opcodes.py): R real, C CARDINAL,
     I INTEGER, L LONGINT, Z an untyped whole number."""

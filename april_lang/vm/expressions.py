@@ -82,6 +82,11 @@ class ExpressionOps(Emitter):
         c = self.pop()
         self.push(self.temp(f"f_cell({c}, {i})"))
 
+    def op_CELL_LIST(self, a: Any, b: Any) -> None:
+        i = self.pop()
+        c = self.pop()
+        self.push(self.temp(f"f_cell_list({c}, {i})"))
+
     def op_LOAD_REF(self, a: Any, b: Any) -> None:
         i = self.pop()
         c = self.pop()

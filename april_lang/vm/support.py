@@ -278,6 +278,25 @@ def prune_cells() -> None:
         CELLS_LIMIT[0] *= 2
 
 
+class CellList(list):
+    """A one-byte variable (BYTE, CHAR) given to a VAR ARRAY OF BYTE formal: a list of its one
+    element that writes every store through to the variable's cell."""
+
+    __slots__ = ("c", "i")
+    c: Any  # the variable's container and index, as a reference holds them
+    i: Any
+
+    def __setitem__(self, k: Any, v: Any) -> None:
+        list.__setitem__(self, k, v)
+        self.c[self.i] = list.__getitem__(self, 0)
+
+
+def f_cell_list(c: Any, i: Any) -> CellList:
+    cells = CellList([c[i]])
+    cells.c, cells.i = c, i
+    return cells
+
+
 class Ref:
     """A scalar VAR argument of a native procedure."""
 
