@@ -23,3 +23,13 @@ def test_cells_no_pointer_holds_are_let_go():
     assert len(support.CELLS) < max(2 * support.CELLS_LIMIT[0], start + 10_000)
     assert support.CELLS_LIMIT[0] <= 16_384
     assert all(support.f_cell(c.c, 0) is c for c in kept)  # those still held stay the same
+
+
+def test_a_one_byte_variable_as_a_var_array_of_byte_writes_through():
+    frame = [0, 65]
+    cells = support.f_cell_list(frame, 1)
+    assert list(cells) == [65] and len(cells) == 1
+    cells[0] = 66
+    assert frame[1] == 66
+    cells[:] = [67]
+    assert frame[1] == 67 and cells[0] == 67
