@@ -92,6 +92,7 @@ class _FileContext:
     prefix: str
     implementing: str | None
     pending_pointers: list
+    local_stack: list
 
 
 def universe() -> Scope:
@@ -165,7 +166,7 @@ class Checker:
         self.loop_depth = 0
         self.withs: list[tuple[T.Record, VarSym]] = []
         self.imported_storage: set[str] = set()
-        self.pending_pointers: list[tuple[T.Pointer, A.NamedType, Scope]] = []
+        self.pending_pointers: list[tuple[T.Pointer, A.TypeExpr, Scope]] = []
         # Separate modules: where user modules are found, the file being checked (None: the
         # program's own), the definitions being read (an import cycle among them is an error),
         # the module whose implementation is being checked, and the opaque types it reveals.
@@ -179,6 +180,9 @@ class Checker:
         self.with_implementations = True
         self.definitions: dict[str, Scope] = {}  # the scope of each user definition module read
         self.prefix = ""  # of procedure names: "Stacks." in module Stacks, "Inner." in a local module
+        self.scope_prefixes: dict[int, str] = {}  # the prefix in a scope that declares local modules
+        self.local_in_progress: set[tuple[int, str]] = set()  # local modules being checked, by scope
+        self.local_stack: list[tuple[A.LocalModule, Scope]] = []  # and the scopes around them
         self.in_module_body: str | None = None  # the local module whose body is being checked
         # The constant and type declarations being checked, as (scope, name): a use of one of
         # them inside its own declaration is a cycle (CONST a = b; b = a).
@@ -359,6 +363,17 @@ class Checker:
                         self.import_enum_constants(sym.type, outside.lookup)
             return
         modsym = outside.lookup(imp.module.name) if outside is not None else None
+        later = outside.pending.get(imp.module.name) if outside is not None else None
+        if not isinstance(modsym, ModuleSym) and isinstance(later, A.LocalModule) and outside is not None:
+            self.declare_on_demand(outside, later)  # a local module declared further down (gm2)
+            modsym = outside.lookup(imp.module.name)
+        if outside is not None and (id(outside), imp.module.name) in self.local_in_progress:
+            self.error(
+                imp.module.pos,
+                f"local modules {imp.module.name} and {self.scope.owner} import from each other "
+                "(APRIL checks one of them before the other)",
+            )
+            return
         if not isinstance(modsym, ModuleSym):
             modsym = self.load_module(imp.module.name, imp.module.pos)
         if modsym is None:
@@ -406,18 +421,20 @@ class Checker:
             self.prefix,
             self.implementing,
             self.pending_pointers,
+            self.local_stack,
         )
         assert self.info is not None
         scope.share_frame(self.info.scope)
         self.scope, self.proc, self.file, self.source = scope, None, file, source
         self.loop_depth, self.withs, self.prefix, self.implementing = 0, [], "", None
-        self.pending_pointers = []
+        self.pending_pointers, self.local_stack = [], []
         return saved
 
     def leave_file(self, saved: _FileContext) -> None:
         self.scope, self.proc, self.file, self.source = saved.scope, saved.proc, saved.file, saved.source
         self.loop_depth, self.withs, self.prefix = saved.loop_depth, saved.withs, saved.prefix
         self.implementing, self.pending_pointers = saved.implementing, saved.pending_pointers
+        self.local_stack = saved.local_stack
 
     def adopt(self, failure: CompileErrors, file: str, source: str) -> None:
         """The errors found parsing another file, under that file's name."""
@@ -578,8 +595,15 @@ class Checker:
             opaque.full = None
 
     def implements(self, d: A.ProcDecl) -> ProcSym | None:
-        """The procedure of the definition module that the declaration d gives a body."""
-        old = self.scope.symbols.get(d.heading.name.name)
+        """The procedure of the definition module that the declaration d gives a body: declared
+        in the implementation itself, or in a local module of it that exports the name (gm2)."""
+        name = d.heading.name.name
+        scope = self.scope
+        for m, outside in reversed(self.local_stack):
+            if m.qualified or name not in {n.name for n in m.exports}:
+                break
+            scope = outside  # exported unqualified into the scope around the local module
+        old = scope.symbols.get(name)
         if self.proc is None and isinstance(old, ProcSym) and old.decl is None:
             if self.implementing is not None and old.defined_in == self.implementing:
                 return old
@@ -617,6 +641,9 @@ class Checker:
     def local_module(self, m: A.LocalModule) -> None:
         """A local module: only what it imports is visible inside, only what it exports outside."""
         outside = self.scope
+        self.scope_prefixes[id(outside)] = self.prefix  # (a later local module it imports from)
+        self.local_in_progress.add((id(outside), m.name.name))
+        self.local_stack.append((m, outside))
         scope = Scope(f"{m.name.name}", outside.level, self.universe)
         scope.share_frame(outside)
         saved = (self.scope, self.prefix, self.loop_depth, self.withs, self.pending_pointers)
@@ -637,6 +664,8 @@ class Checker:
                 continue
             modsym.exports[n.name] = sym
         self.scope, self.prefix, self.loop_depth, self.withs, self.pending_pointers = saved
+        self.local_in_progress.discard((id(outside), m.name.name))
+        self.local_stack.pop()
         self.declare(m.name.name, modsym, m.name.pos)
         if not m.qualified:
             for n in m.exports:
@@ -676,6 +705,8 @@ class Checker:
                 for earlier in decls[:i]:
                     if isinstance(earlier, A.ProcDecl) and earlier.heading.name.name in imported:
                         self.proc_decl_heading(earlier)
+                if self.scope.pending.get(d.name.name) is d:
+                    del self.scope.pending[d.name.name]
                 self.local_module(d)
             elif not isinstance(d, A.ProcDecl):
                 self.declaration(d)
@@ -697,6 +728,8 @@ class Checker:
             if isinstance(d, A.ConstDecl) or (isinstance(d, A.TypeDecl) and d.typ is not None):
                 for name in declared_names(d):
                     pending.setdefault(name, d)
+            elif isinstance(d, A.LocalModule):
+                pending.setdefault(d.name.name, d)  # (for an earlier local module importing from it)
 
     def declare_on_demand(self, scope: Scope, decl: A.Decl) -> None:
         """A pending declaration of scope, checked now because a name it declares is used."""
@@ -735,6 +768,13 @@ class Checker:
             self.scope = saved
 
     def declaration(self, d: A.Decl) -> None:
+        if isinstance(d, A.LocalModule):  # declared on demand: FROM M IMPORT in an earlier one
+            if self.scope.pending.get(d.name.name) is d:
+                del self.scope.pending[d.name.name]
+            saved, self.prefix = self.prefix, self.scope_prefixes.get(id(self.scope), self.prefix)
+            self.local_module(d)
+            self.prefix = saved
+            return
         if isinstance(d, A.ConstDecl | A.TypeDecl):
             pending = self.scope.pending
             for name in declared_names(d):
@@ -752,7 +792,7 @@ class Checker:
     def declaration_of(self, d: A.Decl) -> None:
         if isinstance(d, A.ConstDecl):
             t = self.value_expr(d.value)
-            if d.value.const_value is None and t is not T.NILTYPE and t is not ERROR:
+            if d.value.const_value is None and not is_nil(d.value) and t is not ERROR:
                 self.error(d.value.pos, "constant expression expected")
             self.declare(d.name.name, ConstSym(d.name.name, d.name.pos, t, d.value.const_value), d.name.pos)
         elif isinstance(d, A.TypeDecl):
@@ -775,7 +815,7 @@ class Checker:
                 # checked, so that the target may name it (no cycle: a pointer is one word)
                 ptr = T.Pointer(d.name.name, None)
                 sym.type = d.typ.type = ptr
-                ptr.target = self.type_expr(d.typ.target)
+                self.pending_pointers.append((ptr, d.typ.target, self.scope))
                 return
             t = self.type_expr(d.typ, d.name.name)
             sym.type = t
@@ -793,15 +833,26 @@ class Checker:
             self.error(d.pos, "a procedure heading without body belongs in a definition module")
 
     def resolve_pointers(self) -> None:
-        for ptr, named, scope in self.pending_pointers:
-            sym = self.lookup_qual(named.name, scope)
-            if isinstance(sym, TypeSym):
-                ptr.target = sym.type
-                named.type = sym.type
-            else:
-                self.error(named.pos, f"undeclared type {'.'.join(named.name.parts)}")
-                ptr.target = ERROR
-        self.pending_pointers = []
+        """The targets of the section's pointer types: named ones looked up, inline ones checked
+        (in the scope of the pointer's declaration; they may declare pointers in turn)."""
+        while self.pending_pointers:
+            pending, self.pending_pointers = self.pending_pointers, []
+            for ptr, target, scope in pending:
+                if isinstance(target, A.NamedType):
+                    self.named_target(ptr, target, scope)
+                else:
+                    saved, self.scope = self.scope, scope
+                    ptr.target = self.type_expr(target)
+                    self.scope = saved
+
+    def named_target(self, ptr: T.Pointer, named: A.NamedType, scope: Scope) -> None:
+        sym = self.lookup_qual(named.name, scope)
+        if isinstance(sym, TypeSym):
+            ptr.target = sym.type
+            named.type = sym.type
+        else:
+            self.error(named.pos, f"undeclared type {'.'.join(named.name.parts)}")
+            ptr.target = ERROR
 
     def unknown_name_hint(self, name: str) -> str:
         """ "; did you mean ...?" or which library module exports name (april_lang/suggest.py)."""
@@ -939,7 +990,10 @@ class Checker:
                     # A forward reference: resolved at the end of the declaration section.
                     self.pending_pointers.append((ptr, te.target, self.scope))
             else:
-                ptr.target = self.type_expr(te.target)
+                # checked at the end of the declaration section too: it may name types declared
+                # after it, or types being declared (a = ARRAY [0..2] OF p; p = POINTER TO
+                # RECORD f: a END: no cycle, a pointer is one word)
+                self.pending_pointers.append((ptr, te.target, self.scope))
             return ptr
         if isinstance(te, A.ProcType):
             params = [T.Param(is_var, self.formal_type(ft)) for is_var, ft in te.params]
@@ -955,7 +1009,10 @@ class Checker:
         )
         return ERROR
 
-    def record_fields(self, fields: list, rec: T.Record) -> None:
+    def record_fields(self, fields: list, rec: T.Record, layout: list | None = None) -> None:
+        """Declares the fields of a field list sequence in rec (variant parts flattened) and
+        lays them out in layout (rec's own by default: names, and variant parts as T.Variants)."""
+        items = rec.layout if layout is None else layout
         for fl in fields:
             if isinstance(fl, A.FieldList):
                 t = self.type_expr(fl.typ)
@@ -964,18 +1021,27 @@ class Checker:
                         self.error(n.pos, f"field {n.name} is declared twice")
                         continue
                     rec.fields[n.name] = T.RecordField(n.name, t, len(rec.fields))
+                    items.append(n.name)
             elif isinstance(fl, A.VariantPart):
-                tag_t = self.named_type(fl.tag_type)
-                if fl.tag is not None:
-                    rec.fields[fl.tag.name] = T.RecordField(fl.tag.name, tag_t, len(rec.fields))
-                for labels, flist in fl.variants:
-                    for lab in labels:
-                        self.value_expr(lab.lo)
-                        if lab.hi is not None:
-                            self.value_expr(lab.hi)
-                    self.record_fields(flist, rec)
-                if fl.else_fields:
-                    self.record_fields(fl.else_fields, rec)
+                self.variant_part(fl, rec, items)
+
+    def variant_part(self, fl: A.VariantPart, rec: T.Record, items: list[str | T.Variants]) -> None:
+        tag_t = self.named_type(fl.tag_type)
+        if fl.tag is not None:
+            rec.fields[fl.tag.name] = T.RecordField(fl.tag.name, tag_t, len(rec.fields))
+            items.append(fl.tag.name)
+        union = T.Variants()
+        items.append(union)
+        for labels, flist in fl.variants:
+            for lab in labels:
+                self.value_expr(lab.lo)
+                if lab.hi is not None:
+                    self.value_expr(lab.hi)
+            union.arms.append([])
+            self.record_fields(flist, rec, union.arms[-1])
+        if fl.else_fields:
+            union.arms.append([])
+            self.record_fields(fl.else_fields, rec, union.arms[-1])
 
     def formal_type(self, ft: A.FormalType) -> T.Type:
         t = self.named_type(ft.name)
@@ -1004,6 +1070,7 @@ class Checker:
             # The body of a procedure of the definition module: clients call the same symbol.
             self.match_heading(defined, d, ptype)
             defined.decl, d.symbol, defined.file = d, defined, self.file
+            self.scope.symbols.setdefault(h.name.name, defined)  # (a local module's, to export)
             d.impl_type = ptype  # the parameters as the implementation names them
             assert self.info is not None
             self.info.procs.append(defined)
@@ -1053,10 +1120,10 @@ class Checker:
             b = b.full
         if a is b or a is ERROR or b is ERROR:
             return True
-        if isinstance(a, T.Basic) and isinstance(b, T.Basic) and a.kind == b.kind and a.kind == "real":
-            return True  # REAL = LONGREAL (both 64-bit here); LONGINT is not INTEGER (as in gm2)
         if isinstance(a, T.OpenArray) and isinstance(b, T.OpenArray):
             return self.same(a.elem, b.elem)
+        if isinstance(a, T.Array) and isinstance(b, T.Array):
+            return same_shape(a, b) and self.same(a.elem, b.elem)
         return False
 
     def expr_compatible(self, a: T.Type, b: T.Type) -> T.Type | None:
@@ -1107,8 +1174,8 @@ class Checker:
         kv = bv.kind if isinstance(bv, T.Basic) else ""
         if kt in ("int", "card", "long", "zz") and kv in ("int", "card", "long", "zz"):
             return True  # INTEGER, CARDINAL and LONGINT are assignment compatible (PIM, gm2)
-        if kt == "real" and kv == "rr":
-            return True
+        if kt == "real" and kv in ("rr", "real"):
+            return True  # REAL and LONGREAL are assignment compatible, not the same type (gm2)
         if kt == "real" and bv is T.ZZ and expr is not None and expr.const_value is not None:
             return True  # the APRIL rule
         if bt is T.CHAR and isinstance(value, T.StringType) and value.length <= 1:
@@ -1389,6 +1456,8 @@ class Checker:
                 e.const_value = bool((rv >> (lv - st.lo)) & 1) if lv >= st.lo else False
             return T.BOOLEAN
         common = self.expr_compatible(lt, rt)
+        if common is None and op in ("=", "#") and T.is_real(lt) and T.is_real(rt):
+            common = T.base_of(lt)  # REAL and LONGREAL are compared by = and # (gm2), no more
         if common is None:
             self.error(
                 e.pos, f"type mismatch: operands of {op} have types {type_name(lt)} and {type_name(rt)}"
@@ -1555,6 +1624,9 @@ class Checker:
                 self.error(node.pos, f"type transfer {sym.name}(...) takes one argument")
                 return ERROR
             return self.transfer(node, sym.type, args[0])
+        if isinstance(sym, ModuleSym):  # (its type is ERROR, with no error said yet)
+            self.error(func.pos, f"{describe_sym(sym)} is not a procedure")
+            ft = ERROR
         if ft is ERROR:
             for a in args:
                 self.expr(a)
@@ -1612,7 +1684,7 @@ class Checker:
             self.error(node.pos, f"cannot convert {type_name(at)} to {type_name(dst)}")
             return ERROR
         if kind == "nil":
-            return T.NILTYPE  # P(NIL): NIL, usable where a P is (a constant too)
+            return dst  # P(NIL): NIL as a P (a constant too; bar^ of CONST bar = P(NIL) compiles)
         v = arg.const_value
         if kind == "value" and v is None and type_size(dst) != type_size(at):
             self.error(  # a cast keeps the bits (gm2: "can only CAST objects of the same size")
@@ -1665,7 +1737,7 @@ class Checker:
                 return
             self.mark_written(a, addressed=True)
             if isinstance(p.type, T.OpenArray):
-                if not self.open_array_ok(p.type, at):
+                if not (self.open_array_ok(p.type, at, var=True) or T.byte_cell_ok(p.type, at)):
                     self.error(
                         a.pos, f"type mismatch: {what} expects {type_name(p.type)}, found {type_name(at)}"
                     )
@@ -1705,12 +1777,12 @@ class Checker:
             return False
         return isinstance(actual, T.StringType) or T.byte_layout(actual) is not None
 
-    def open_array_ok(self, formal: T.OpenArray, actual: T.Type) -> bool:
+    def open_array_ok(self, formal: T.OpenArray, actual: T.Type, var: bool = False) -> bool:
         ba = T.base_of(actual)
         if isinstance(actual, T.StringType):
-            return T.base_of(formal.elem) is T.CHAR
+            return T.base_of(formal.elem) is T.CHAR and not var
         if T.base_of(formal.elem) is T.CHAR and ba is T.CHAR:
-            return True
+            return not var  # a CHAR is a one-character string; a VAR formal needs an array (gm2)
         if isinstance(ba, T.Array | T.OpenArray):
             return self.same(formal.elem, ba.elem) or self.same(T.base_of(formal.elem), T.base_of(ba.elem))
         return False
@@ -1779,6 +1851,8 @@ class Checker:
         elif isinstance(s, A.ProcCall):
             t = self.expr(s.proc)
             sym = getattr(s.proc, "symbol", None)
+            if isinstance(sym, ModuleSym):  # (its type is ERROR, with no error said yet)
+                self.error(s.proc.pos, f"{describe_sym(sym)} is not a procedure")
             if t is ERROR and not isinstance(sym, StdProcSym):
                 for a in s.args or []:
                     self.expr(a)
@@ -2014,3 +2088,24 @@ def describe_expr(e: A.Expr) -> str:
     if isinstance(e, A.Field):
         return f"{describe_expr(e.base)}.{e.name}"
     return "expression"
+
+
+def is_nil(e: A.Expr) -> bool:
+    """e is NIL, as a constant: NIL itself, a type transfer P(NIL), or a constant declared so."""
+    if e.type is T.NILTYPE:
+        return True
+    if isinstance(e, A.Call) and e.call_kind == "transfer" and len(e.args) == 1:
+        return is_nil(e.args[0])
+    sym = getattr(e, "symbol", None)
+    if not isinstance(sym, ConstSym) or sym.value is not None:
+        return False
+    return T.is_pointer(sym.type) or isinstance(T.base_of(sym.type), T.ProcType | T.Opaque)
+
+
+def same_shape(a: T.Array, b: T.Array) -> bool:
+    """Two array types gm2 takes for one (assignment, parameters, VAR too): the same bounds over
+    index types of one kind (ARRAY [0..1] OF REAL and another ARRAY [0..1] OF REAL declared apart)."""
+    if a.lo != b.lo or a.length != b.length:
+        return False
+    ia, ib = T.base_of(a.index), T.base_of(b.index)
+    return ia is ib or (T.is_integer(ia) and T.is_integer(ib))

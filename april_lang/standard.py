@@ -63,6 +63,9 @@ def check_size(c: Checker, node: StdCall, args: list[A.Expr]) -> T.Type:
         if isinstance(T.base_of(t), T.OpenArray):
             c.error(args[0].pos, "SIZE of an open array is not a constant: use HIGH")
             return ERROR
+        if t is not ERROR and not c.is_variable(args[0]):
+            c.error(args[0].pos, "SIZE needs a type or a variable")  # SIZE(1): gm2 refuses it too
+            return ERROR
     else:
         t = c.type_arg(args[0])
     if t is ERROR:
@@ -251,17 +254,29 @@ def check_adr(c: Checker, node: StdCall, args: list[A.Expr]) -> T.Type:
     t = c.value_expr(args[0])
     if t is ERROR:
         return ERROR
-    if not c.is_variable(args[0]) or not isinstance(T.base_of(t), T.Array | T.Record):
-        c.error(
-            args[0].pos, "ADR needs an array or record variable (APRIL gives no address of anything else)"
-        )
+    if isinstance(args[0].const_value, str):
+        return T.ADDRESS  # a string constant: the address of a copy of its characters and 0C
+    if not c.is_variable(args[0]) or isinstance(t, T.OpenArray):
+        c.error(args[0].pos, "ADR needs a variable or a string (APRIL gives no address of other constants)")
         return ERROR
     c.mark_written(args[0], addressed=True)
     return T.ADDRESS
 
 
+STRING_TARGET = T.Array("string", T.CARDINAL, T.CHAR, 0, 0)  # what ADR of a string points to
+
+
 def compile_adr(g: Compiler, node: StdCall, args: list[A.Expr]) -> None:
-    g.expr(args[0])  # (an array or record: the list that holds it, not a copy)
+    v = args[0].const_value
+    if isinstance(v, str):
+        g.emit("STR_ARG", g.constant(v), pos=node.pos)  # (a pointer of no declared type matches it)
+        g.emit("TO_ADDR", g.type_key(STRING_TARGET), pos=node.pos)
+        return
+    if T.is_aggregate(args[0].type):
+        g.expr(args[0])  # (an array or record: the list that holds it, not a copy)
+    else:
+        g.reference(args[0])  # a scalar: its cell (vm Cell), read and written as p^
+        g.emit("CELL", pos=node.pos)
     g.emit("TO_ADDR", g.type_key(args[0].type), pos=node.pos)
 
 

@@ -83,6 +83,8 @@ OTHER_TYPE = "runtime error: the ADDRESS points to a value of another type"
         ('ALLOCATE(a, 1); c := a; r := a; WriteString("no")', f"8:27: {OTHER_TYPE}"),
         ('ALLOCATE(a, 4); r := a; WriteString("no")', "8:19: runtime error: the ADDRESS is a block of 4"),
         ('r := ADR(x); WriteString("no")', f"8:3: {OTHER_TYPE}"),
+        ('c := ADR(x[1]); WriteString("no")', f"8:3: {OTHER_TYPE}"),  # an INTEGER read as a CHAR
+        ('c := ADR("ab"); WriteString("no")', f"8:3: {OTHER_TYPE}"),  # a string's characters as one CHAR
     ],
 )
 def test_an_address_becomes_a_pointer_only_of_its_own_type(body, message, tmp_path):
@@ -94,8 +96,8 @@ def test_an_address_becomes_a_pointer_only_of_its_own_type(body, message, tmp_pa
 @pytest.mark.parametrize(
     ("body", "message"),
     [
-        ("a := ADR(a)", "8:12: error: ADR needs an array or record variable"),  # gm2 gives any address
-        ("a := ADR(x[1])", "8:12: error: ADR needs an array or record variable"),
+        ("a := ADR(5)", "8:12: error: ADR needs a variable or a string"),  # gm2: an address of it
+        ("a := ADR(TRUE)", "8:12: error: ADR needs a variable or a string"),
         ("a := a + 1", "8:8: error: type mismatch: operands of + have types ADDRESS and"),  # no arithmetic
         ("x[0] := CARDINAL(a)", "8:11: error: cannot convert ADDRESS to CARDINAL"),
         ("x[0] := INTEGER(r)", "8:11: error: cannot convert PR to INTEGER"),
@@ -171,3 +173,28 @@ def test_a_var_address_formal_stores_back_only_a_pointer_of_the_variables_type(t
     status, out, err = april("run", source, tmp_path)
     assert (status, out) == (3, ""), err
     assert err.startswith(f"{tmp_path / 't.mod'}:9:3: {OTHER_TYPE}"), err
+
+
+MUTUAL_LOCAL = """MODULE t;
+MODULE b;
+  FROM a IMPORT x;
+  EXPORT y;
+  VAR y: INTEGER;
+END b;
+MODULE a;
+  FROM b IMPORT y;
+  EXPORT x;
+  VAR x: INTEGER;
+END a;
+BEGIN
+END t.
+"""
+
+
+def test_local_modules_importing_from_each_other_are_a_positioned_error(tmp_path):
+    # gm2 12 accepts them; APRIL checks a local module before the one that imports from it
+    status, _, err = april("check", MUTUAL_LOCAL, tmp_path)
+    assert status == 1
+    first = f"{tmp_path / 't.mod'}:8:8: error: local modules b and a import from each other"
+    assert err.startswith(first), err
+    assert "Traceback" not in err
