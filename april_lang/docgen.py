@@ -140,9 +140,10 @@ MEANINGS: dict[str, dict[str, str]] = {
         "Tolerate": "FALSE (the default): a safety stop halts the program with a runtime error "
         "(exit status 4); TRUE: the motion ends and the program goes on and reads Status()",
         "ForceLimit": "over-force thresholds per axis (Und: the sensor's rated maximum, the default)",
-        "StableGain": "the gain, (mm/s)/N, the loop model advises on translational axis a "
-        "(X, Y or Z) for the contact the last force motion met (before any, the stiffest the arm "
-        "can meet), at this period: what the default K uses there",
+        "StableGain": "the gain the loop model advises on axis a for the contact the last force "
+        "motion met (before any, the stiffest the arm can meet), at this period: on X, Y or Z in "
+        "(mm/s)/N, what the default K uses there; on RX, RY or RZ in (deg/s)/(N·m), about the "
+        "ForceRef frame's axis with the held tool's inertia (docs/control.md)",
         "WriteStatus": "prints the name of a STATUS (`WriteStatus(Status())` prints e.g. `EndForce`), "
         "no newline",
         "WriteAxis": "prints the name of an AXIS (`X` … `RZ`), no newline",

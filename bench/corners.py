@@ -144,9 +144,18 @@ def table1b(period: int, seed: int, d: float) -> tuple[str, dict[str, float]]:
     }
 
 
-def fig4a_sliding(period: int, seed: int) -> tuple[str, dict[str, float]]:
-    """(status, figures) of Fig. 4a's motion with k33 and k44 Und, sliding along the contour."""
-    cell = SimCell(seed=seed)
+class BlindCell(SimCell):
+    """The cell as a backend without a scene: no workcell for the landing, the corner preview or
+    the orientation follow, which then takes the face's normal from the force."""
+
+    def scene(self) -> None:
+        return None
+
+
+def fig4a_sliding(period: int, seed: int, blind: bool = False) -> tuple[str, dict[str, float]]:
+    """(status, figures) of Fig. 4a's motion with k33 and k44 Und, sliding along the contour;
+    blind: on a backend without a scene (BlindCell)."""
+    cell = (BlindCell if blind else SimCell)(seed=seed)
     with tempfile.TemporaryDirectory() as folder:
         trace = Path(folder) / "t.csv"
         try:
@@ -173,7 +182,7 @@ def fig4a_sliding(period: int, seed: int) -> tuple[str, dict[str, float]]:
             cell.close()
         rows = read_compmove(trace)
     y = np.array([float(r["y"]) for r in rows]) - y0
-    fz = np.array([float(r["fz"]) for r in rows])
+    t, fz = (np.array([float(r[k]) for r in rows]) for k in ("t", "fz"))
     tilt = tilt_from_normal(rows, slope_at(y))
     after = np.arange(len(rows)) >= int(np.argmax(fz > 5.0))
     clear = np.ones(len(rows), dtype=bool)
@@ -183,6 +192,9 @@ def fig4a_sliding(period: int, seed: int) -> tuple[str, dict[str, float]]:
     return Status(status).name, {
         "within": float(np.mean(tilt[sliding] < 1.0)),
         "largest": float(tilt[sliding].max()),
+        "least": float(fz[after].min()),
+        "peak": float(fz[after].max()),
+        "time": float(t[-1] - t[0]),
     }
 
 

@@ -31,7 +31,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from april_lang.runtime import corner_preview, damping, landing, stability
+from april_lang.runtime import (
+    corner_preview,
+    damping,
+    landing,
+    orientation_follow,
+    rotational_advice,
+    stability,
+)
 from april_lang.runtime.contact_estimate import TOUCH_FORCE, NormalFilter, StiffnessEstimate, SurfaceTracker
 from april_lang.runtime.contact_thresholds import CONTACT_GONE, CONTACT_GONE_MIN, CONTACT_MADE
 from april_lang.runtime.guard import Oscillation, StabilityGuard
@@ -75,6 +82,15 @@ class ForceLoop:
         self.k_force = stability.advised_gain(self.loop, self.stiffness_used)
         self.set_matrix(self.scheduled_matrix())
         self.compliant = damping.compliant_axes(self.matrix, setpoint).tolist()
+        # the default law's orientation follow (orientation_follow.py): the rotational axes a
+        # program's K leaves Und with a torque setpoint of 0, across the push, turn the tool to
+        # the face's normal; they take no nominal motion toward the target's orientation
+        push = pushing[:3] * np.array(self.compliant[:3])
+        norm = float(np.linalg.norm(push))
+        self.axis = (push / norm).tolist() if norm > 0.0 else None
+        followed = orientation_follow.followed_axes(user, setpoint, self.axis)
+        for i in followed:
+            self.compliant[i] = True
         # the translational contact axes: compliant, with a non-zero setpoint. What shapes the
         # nominal motion (the guarded approach, the landing, the tangent feed-forward, the
         # corner preview) acts on them whoever set their gain: the law, K·(Fd − Fc), is the
@@ -89,15 +105,12 @@ class ForceLoop:
             (i, need, max(CONTACT_GONE * abs(pushing[i]), CONTACT_GONE_MIN), need / CONTACT_MADE)
             for i, need in ((i, CONTACT_MADE * abs(pushing[i])) for i in contact)
         ]
-        push = pushing[:3] * np.array(self.compliant[:3])
-        norm = float(np.linalg.norm(push))
-        self.axis = (push / norm).tolist() if norm > 0.0 else None
         self.axis_array = np.array(self.axis) if self.axis is not None else None
         self.touch_force = TOUCH_FORCE * norm
         self.surface = SurfaceTracker(robot.period_s) if self.axis is not None else None
         self.normal_filter = NormalFilter(NORMAL_SMOOTHING * robot.period_s, robot.period_s)
         self.ref_rotation, self.ref_position = ref[:3, :3], ref[:3, 3]
-        watched = [i for i in range(6) if defined[i] and self.compliant[i]]
+        watched = [i for i in range(6) if defined[i] and self.compliant[i] and i not in followed]
         self.guard = StabilityGuard(watched, pushing.tolist(), robot.period_s)
         self.watched = watched
         self.touching = False
@@ -124,6 +137,11 @@ class ForceLoop:
         # bound moves on the scale of τ, 80 ms and more, and a look costs a few numpy calls
         self.preview_every = max(1, int(round(PREVIEW_EVERY / robot.period_s)))
         self.preview_count, self.preview_limit = 0, math.inf
+        self.follow: orientation_follow.OrientationFollow | None = None
+        if self.axis is not None:
+            self.follow = orientation_follow.plan(
+                robot, followed, self.axis, ref, self.loop, NORMAL_SMOOTHING * robot.period_s
+            )
 
     def speed_bound(self, stiffness: float) -> float:
         """mm/s: the correction that grows the force by LANDING_FORCE in one period."""
@@ -224,10 +242,15 @@ class ForceLoop:
         if self.landing_speed > 0.0:  # out of contact, the gap still open (pace)
             assert self.axis is not None
             w = self.landing_speed
-            return [w * self.axis[0], w * self.axis[1], w * self.axis[2], 0.0, 0.0, 0.0]
-        if not self.shaped or normal is None or not self.touching:
-            return [0.0] * 6
-        return damping.tangent_feedforward(nominal, normal, self.fed)
+            out = [w * self.axis[0], w * self.axis[1], w * self.axis[2], 0.0, 0.0, 0.0]
+        elif not self.shaped or normal is None or not self.touching:
+            out = [0.0] * 6
+        else:
+            out = damping.tangent_feedforward(nominal, normal, self.fed)
+        if self.follow is not None:
+            turn = self.follow.rate(flange, rotation, f, self.touching)
+            out = [a + b for a, b in zip(out, turn, strict=True)]
+        return out
 
     def pace(self, nominal: list[float], flange: np.ndarray) -> list[float]:
         """The nominal motion shaped for the contact, with the flange at `flange` (4×4, m). In
@@ -325,6 +348,13 @@ class ForceLoop:
                 f"< {limit:.3g} at a {self.robot.period_s * 1000:g} ms period: use "
                 f"{stability.advised_gain(self.loop, s):.3g} (StableGain({AXES[a]}))"
             )
-        else:
-            advice = f"lower K({AXES[row]},{AXES[a]}) (the loop model advises translational gains only)"
+        else:  # rotational_advice.py: the same loop about the axis, the contact at the tool end's radius
+            ref = np.eye(4)
+            ref[:3, :3], ref[:3, 3] = self.ref_rotation, self.ref_position
+            limit = rotational_advice.critical_gain(self.robot, ref, a, s)
+            advice = (
+                f"the contact is about {s:.3g} N/mm, on which the loop allows K({AXES[a]},{AXES[a]}) "
+                f"< {limit:.3g} at a {self.robot.period_s * 1000:g} ms period: use "
+                f"{rotational_advice.advised_gain(self.robot, ref, a, s):.3g} (StableGain({AXES[a]}))"
+            )
         return f"{said} with {entry}; {advice}"

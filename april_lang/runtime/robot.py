@@ -40,7 +40,6 @@ from april_lang.runtime.force_loop import ForceLoop
 from april_lang.runtime.trace import RunInfo, Trace, controlled_components
 from april_lang.runtime.trace_rows import PeriodRow
 from april_lang.runtime.values import (
-    AXES,
     IR_SENSORS,
     NO_ECHO,
     Correction,
@@ -670,16 +669,16 @@ class Robot:
         self.warning_sink(message)
 
     def stable_gain(self, axis: int) -> float:
-        """StableGain(a): the gain the loop model advises on translational axis a for the
-        contact the last force motion met (before any, the stiffest the arm can meet), at this
-        period: the default K's own value there."""
-        if axis >= 3:
-            raise RuntimeFault(
-                f"StableGain({AXES[axis]}): the loop model advises translational gains (X, Y, Z) only"
-            )
-        from april_lang.runtime import stability
+        """StableGain(a): the gain the loop model advises on axis a for the contact the last
+        force motion met (before any, the stiffest the arm can meet), at this period: on a
+        translational axis the default K's own value there, on a rotational one the gain about
+        the force frame's axis (ForceRef; the sensor frame before any) of rotational_advice.py."""
+        from april_lang.runtime import rotational_advice, stability
 
         stiffness = self.contact_stiffness or self.max_contact_stiffness
+        if axis >= 3:
+            ref = self.sensor_in_flange_mm if self.force_ref_mm is None else self.force_ref_mm
+            return rotational_advice.advised_gain(self, ref, axis, stiffness)
         return stability.advised_gain(stability.loop_parameters(self), stiffness)
 
     def status(self) -> Status:

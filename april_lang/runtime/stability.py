@@ -32,7 +32,7 @@ simulated cell (bench/stability.py).
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from typing import TYPE_CHECKING
 
@@ -50,6 +50,8 @@ GAIN_MARGIN = 3.0
 LANDING_PEAK = 1.5
 # s: τ of the first-order filter CompMove passes its commanded twist through (why: compmove.py)
 TWIST_FILTER_TIME = 0.020
+# ... and a loop that follows an angle (follow_gain) overshoots a step of it by at most this
+FOLLOW_OVERSHOOT = 0.05
 SERVO_GAIN = 0.2  # for a backend that does not say (RobotBackend.servo_gain)
 
 
@@ -184,18 +186,49 @@ def landing_peak(lp: LoopParameters, stiffness: float, gain: float, periods: int
     products for 400 periods instead of 400 steps of the loop, since the runtime calls this in a
     control period whenever the contact's stiffness estimate moves (at 4 ms over a link the
     stepped loop took 45 ms of one period: an Overrun)."""
+    return _peak(lp, stiffness, gain, _approach_state(lp, gain), periods)
+
+
+def step_peak(lp: LoopParameters, stiffness: float, gain: float, periods: int = 400) -> float:
+    """The largest reading, as a multiple of the step, when the setpoint steps by one with the
+    loop at rest: the overshoot of a loop whose reference jumps (orientation_follow.py: the face
+    under the tool changes at a corner)."""
+    return _peak(lp, stiffness, gain, np.zeros(4 + 2 * (lp.inertia_window + 1)), periods)
+
+
+def _peak(lp: LoopParameters, stiffness: float, gain: float, start: np.ndarray, periods: int) -> float:
+    """max over `periods` of C·x of the closed loop (setpoint 1) from the state `start`, by
+    doubling (landing_peak)."""
     phi, gamma, c = _period_matrices(lp, stiffness)
     n = len(gamma)
     step = np.zeros((n + 1, n + 1))
     step[:n, :n] = phi - gain * np.outer(gamma, c)
     step[:n, n] = gain * gamma
     step[n, n] = 1.0  # the constant the map's kΓ rides on
-    states = np.append(_approach_state(lp, gain), 1.0)[:, None]  # columns: x_0 … x_(m-1)
+    states = np.append(start, 1.0)[:, None]  # columns: x_0 … x_(m-1)
     power = step
     while states.shape[1] < periods:
         states = np.hstack([states, power @ states])
         power = power @ power
     return max(0.0, float(np.max(c @ states[:n, :periods])))
+
+
+@lru_cache(maxsize=64)
+def follow_gain(lp: LoopParameters) -> float:
+    """(deg/s)/deg: the gain of a loop that turns the tool toward an angle it reads from the
+    arm's own pose (orientation_follow.py): the loop model with the angle as its reading (a
+    stiffness of 1, no load read, since the pose is not the wrist sensor), the critical gain over
+    GAIN_MARGIN, or less where a step of the reference would overshoot by more than
+    FOLLOW_OVERSHOOT (geometric bisection to 1 %)."""
+    pose = replace(lp, load_mass=0.0, damping=0.0)
+    top = critical_gain(pose, 1.0) / GAIN_MARGIN
+    if step_peak(pose, 1.0, top) <= 1.0 + FOLLOW_OVERSHOOT:
+        return top
+    lo, hi = top / 1000.0, top
+    while hi / lo > 1.01:
+        mid = (lo * hi) ** 0.5
+        lo, hi = (mid, hi) if step_peak(pose, 1.0, mid) <= 1.0 + FOLLOW_OVERSHOOT else (lo, mid)
+    return lo
 
 
 def _approach_state(lp: LoopParameters, gain: float) -> np.ndarray:
