@@ -18,10 +18,13 @@ of Dd, corners included, and the largest |f| the sensor reads (goals: RMS ≤ 0.
 ≤ 2 mm, |f| ≤ 1 N). With --fig4a, Fig. 4a's motion with k33 and k44 Und (K = 0.01 on x, y, ry,
 rz; fzd = 10 N, the sensor tared in the working orientation) from 15 mm above the flat start
 to y = 310 mm: the share of the sliding rows whose peg is within 1° of the face's normal,
-leaving out 5 mm before to 15 mm after each corner (goal: ≥ 90 %), and the largest tilt.
+leaving out 5 mm before to 15 mm after each corner (goal: ≥ 90 %), the largest tilt, and the
+least and largest fz after the touch; with --blind also on the cell as a backend without a
+scene (the orientation follow then takes the face from the force, and there is no landing or
+corner preview). --only leaves out the Table 1(a) runs.
 
     PYTHONPATH=. python bench/corners.py [--periods 1,4,28] [--seeds 1,2,3] [--speeds 10,40]
-        [--stable-gain] [--table1b] [--fig4a]
+        [--stable-gain] [--table1b] [--fig4a [--blind]] [--only]
 """
 
 from __future__ import annotations
@@ -160,27 +163,35 @@ def fig4a_sliding(period: int, seed: int, blind: bool = False) -> tuple[str, dic
         trace = Path(folder) / "t.csv"
         try:
             robot = Robot(cell, period_ms=period, seed=seed, trace_path=str(trace))
-            tip = robot.peg_tip()
-            robot.tool(tip)
-            robot.move(on_contour(robot, 10.0, 15.0))
-            robot.delay(0.5)
-            robot.tare()
-            robot.force_ref(tip)
-            robot.speed(10.0)
-            robot.tolerate(True)
-            robot.gain(Gain.diagonal([0.01, 0.01, UND, UND, 0.01, 0.01]))
-            status = robot.compmove(
-                Sensor.ForceSensor,
-                tip,
-                on_contour(robot, 310.0, 0.0),
-                Force((0, 0, 10.0, 0, 0, 0)),
-                Reached(1),
-            )
+            status = fig4a_motion(robot)
             y0 = robot.obj("contour")[1, 3]
             robot.close()
         finally:
             cell.close()
         rows = read_compmove(trace)
+    return Status(status).name, fig4a_figures(rows, y0)
+
+
+def fig4a_motion(robot: Robot) -> Status:
+    """Fig. 4a's motion with k33 and k44 Und (K = 0.01 on x, y, ry, rz; fzd = 10 N, the sensor
+    tared in the working orientation) from 15 mm above the flat start to y = 310 mm; Tolerate."""
+    tip = robot.peg_tip()
+    robot.tool(tip)
+    robot.move(on_contour(robot, 10.0, 15.0))
+    robot.delay(0.5)
+    robot.tare()
+    robot.force_ref(tip)
+    robot.speed(10.0)
+    robot.tolerate(True)
+    robot.gain(Gain.diagonal([0.01, 0.01, UND, UND, 0.01, 0.01]))
+    target = on_contour(robot, 310.0, 0.0)
+    return robot.compmove(Sensor.ForceSensor, tip, target, Force((0, 0, 10.0, 0, 0, 0)), Reached(1))
+
+
+def fig4a_figures(rows: list[dict[str, str]], y0: float) -> dict[str, float]:
+    """Fig. 4a's figures from its CompMove rows (the contour's origin at world y0, mm): the share
+    of the sliding rows within 1 deg of the face's normal (5 mm before to 15 mm after each corner
+    left out), the largest tilt there, the least and largest fz after the touch, the time."""
     y = np.array([float(r["y"]) for r in rows]) - y0
     t, fz = (np.array([float(r[k]) for r in rows]) for k in ("t", "fz"))
     tilt = tilt_from_normal(rows, slope_at(y))
@@ -189,7 +200,7 @@ def fig4a_sliding(period: int, seed: int, blind: bool = False) -> tuple[str, dic
     for corner in PROFILE[1:5]:
         clear &= ~((y > corner - 5.0) & (y < corner + 15.0))
     sliding = after & clear & (y < 310.0 - 0.5)
-    return Status(status).name, {
+    return {
         "within": float(np.mean(tilt[sliding] < 1.0)),
         "largest": float(tilt[sliding].max()),
         "least": float(fz[after].min()),
@@ -234,6 +245,8 @@ def main() -> None:
     ap.add_argument("--stable-gain", action="store_true", help="also K(Z,Z) := StableGain(Z) at Speed 10")
     ap.add_argument("--table1b", action="store_true", help="also Table 1(b) at d = 10 and 20 mm")
     ap.add_argument("--fig4a", action="store_true", help="also Fig. 4a sliding with k33 and k44 Und")
+    ap.add_argument("--blind", action="store_true", help="--fig4a also on a backend without a scene")
+    ap.add_argument("--only", action="store_true", help="no Table 1(a) runs, only what is asked besides")
     args = ap.parse_args()
     periods = [int(p) for p in args.periods.split(",")]
     seeds = [int(s) for s in args.seeds.split(",")]
@@ -245,6 +258,7 @@ def main() -> None:
     head = f"{'law':>6} {'speed':>5} {'period':>6} {'seed':>4} {'status':>11} {'touch s':>7} {'landing':>7}"
     print(head + f" {'least':>6} {'<0.5N s':>7} {'peak':>6} {'flats':>6} {'slopes':>6} {'time s':>6}")
     cases = [(False, v) for v in speeds] + ([(True, 10.0)] if args.stable_gain else [])
+    cases = [] if args.only else cases
     for stable, speed in cases:
         for period in periods:
             for seed in seeds:
@@ -280,14 +294,20 @@ def main() -> None:
         print(
             "Fig. 4a sliding, k33 and k44 Und (goal: >= 90 % of the sliding rows within 1 deg of the normal)"
         )
-        print(f"{'period':>6} {'seed':>4} {'status':>11} {'within 1 deg':>12} {'largest deg':>11}")
-        for period in periods:
-            for seed in seeds:
-                status, got = fig4a_sliding(period, seed)
-                share = 100 * got["within"]
-                print(
-                    f"{period:4d}ms {seed:4d} {status:>11} {share:11.1f}% {got['largest']:11.2f}", flush=True
-                )
+        print(
+            f"{'cell':>6} {'period':>6} {'seed':>4} {'status':>11} {'within 1 deg':>12} {'largest deg':>11}"
+            f" {'least fz':>8} {'peak fz':>7} {'time s':>6}"
+        )
+        for blind in (False, True) if args.blind else (False,):
+            for period in periods:
+                for seed in seeds:
+                    status, got = fig4a_sliding(period, seed, blind)
+                    share, cell = 100 * got["within"], "blind" if blind else "scene"
+                    print(
+                        f"{cell:>6} {period:4d}ms {seed:4d} {status:>11} {share:11.1f}% "
+                        f"{got['largest']:11.2f} {got['least']:8.2f} {got['peak']:7.2f} {got['time']:6.1f}",
+                        flush=True,
+                    )
 
 
 if __name__ == "__main__":

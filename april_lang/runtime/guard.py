@@ -51,6 +51,11 @@ BAND_FRACTION = 0.25
 # ±0.245 N at 4 ms (it was ±0.35 N at 28 ms before the tracked normal was filtered) ...
 MIN_AMPLITUDE = 0.28
 SETPOINT_FRACTION = 0.056  # ... and this fraction of the axis's setpoint (0.28 N at 5 N)
+# On a torque axis the floor is MIN_AMPLITUDE as the same share of that axis's rating (the
+# sensor's ratings, docs/contract.md: 58.8 N, 3.92 N·m about x and y, 1.96 N·m about z): 0.019
+# N·m about x and y. At MIN_AMPLITUDE itself no torque ringing was ever stopped: k44 = 5000 at
+# 28 ms rang mx at ±0.07 N·m, and the guard named fz, which rang with it.
+RATING = (58.8, 58.8, 58.8, 3.92, 3.92, 1.96)
 DECAY_FRACTION = 0.75
 SUSTAINED_FRACTION = 0.5  # the least swing of the window's earlier half, of its later half's
 HALF_CROSSINGS = 2  # the least crossings in each half of the window
@@ -79,7 +84,9 @@ class StabilityGuard:
         self.axes = axes
         self.period = period
         self.length = max(MIN_PERIODS, int(round(WINDOW / period)))
-        self.floor = [max(MIN_AMPLITUDE, SETPOINT_FRACTION * abs(setpoint[a])) for a in axes]
+        self.floor = [
+            max(MIN_AMPLITUDE * RATING[a] / RATING[0], SETPOINT_FRACTION * abs(setpoint[a])) for a in axes
+        ]
         self.history: list[deque[float]] = [deque(maxlen=self.length) for _ in axes]
         self.sums = [[0.0, 0.0] for _ in axes]  # Σe and Σe² over each window
         self.breaks: deque[float] = deque()
