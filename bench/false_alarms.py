@@ -7,7 +7,7 @@ meant to stop (overforce, out_of_reach) stop as their NAME.status says, and thos
 reported, not counted. Prints one row per program and period (the statuses over the seeds)
 and the count of false alarms (the bar: none).
 
-    .venv/bin/python bench/false_alarms.py [--periods 1,4,28] [--seeds 1,2,3] [-j 2]
+    .venv/bin/python bench/false_alarms.py [--periods 1,4,28] [--seeds 1,2,3] [-j 2] [--programs fig4a,fig4c]
 """
 
 from __future__ import annotations
@@ -60,10 +60,13 @@ def main() -> None:
     ap.add_argument("--periods", default="1,4,28")
     ap.add_argument("--seeds", default="1,2,3")
     ap.add_argument("-j", type=int, default=2)
+    ap.add_argument("--programs", default="", help="only these (names without .april, comma-separated)")
     args = ap.parse_args()
     periods = [int(p) for p in args.periods.split(",")]
     seeds = [int(s) for s in args.seeds.split(",")]
-    jobs = [(p, period, seed) for p in robot_programs() for period in periods for seed in seeds]
+    only = set(args.programs.split(",")) - {""}
+    programs = [p for p in robot_programs() if not only or p.stem in only]
+    jobs = [(p, period, seed) for p in programs for period in periods for seed in seeds]
     with ThreadPoolExecutor(args.j) as pool:
         results = list(pool.map(lambda job: run(*job), jobs))
     false_alarms = 0

@@ -51,11 +51,13 @@ BAND_FRACTION = 0.25
 # ±0.245 N at 4 ms (it was ±0.35 N at 28 ms before the tracked normal was filtered) ...
 MIN_AMPLITUDE = 0.28
 SETPOINT_FRACTION = 0.056  # ... and this fraction of the axis's setpoint (0.28 N at 5 N)
-# On a torque axis the floor is MIN_AMPLITUDE as the same share of that axis's rating (the
-# sensor's ratings, docs/contract.md: 58.8 N, 3.92 N·m about x and y, 1.96 N·m about z): 0.019
-# N·m about x and y. At MIN_AMPLITUDE itself no torque ringing was ever stopped: k44 = 5000 at
-# 28 ms rang mx at ±0.07 N·m, and the guard named fz, which rang with it.
-RATING = (58.8, 58.8, 58.8, 3.92, 3.92, 1.96)
+# N·m: on a torque axis the floor is MIN_TORQUE_AMPLITUDE, the same margin over the sensor's
+# noise as MIN_AMPLITUDE has over the force's (0.28 N against a 0.085 N RMS swing, 3.3×: mx's
+# noise is 0.010 N·m std, Fig. 4a's settle at 4 ms). At MIN_AMPLITUDE no torque ringing was
+# ever stopped: k44 = 5000 at 28 ms rang mx at ±0.07 N·m and the guard named fz, which rang
+# with it; at 0.019 N·m (the force floor's share of the rating) fig4a.april's own k44 = 500
+# was stopped at 4 ms for ±0.02 N·m at 39 Hz, a turn of ±0.04°.
+MIN_TORQUE_AMPLITUDE = 0.045
 DECAY_FRACTION = 0.75
 SUSTAINED_FRACTION = 0.5  # the least swing of the window's earlier half, of its later half's
 HALF_CROSSINGS = 2  # the least crossings in each half of the window
@@ -85,7 +87,8 @@ class StabilityGuard:
         self.period = period
         self.length = max(MIN_PERIODS, int(round(WINDOW / period)))
         self.floor = [
-            max(MIN_AMPLITUDE * RATING[a] / RATING[0], SETPOINT_FRACTION * abs(setpoint[a])) for a in axes
+            max(MIN_AMPLITUDE if a < 3 else MIN_TORQUE_AMPLITUDE, SETPOINT_FRACTION * abs(setpoint[a]))
+            for a in axes
         ]
         self.history: list[deque[float]] = [deque(maxlen=self.length) for _ in axes]
         self.sums = [[0.0, 0.0] for _ in axes]  # Σe and Σe² over each window
