@@ -29,24 +29,28 @@ PRESS = Force((0, 0, 10.0, 0, 0, 0))
 
 
 @pytest.fixture(scope="module")
-def fig4a() -> dict:
+def cell():
+    """The module's one cell (the tests after the run read its model only, stepping nothing)."""
+    made = SimCell(seed=1)
+    yield made
+    made.close()
+
+
+@pytest.fixture(scope="module")
+def fig4a(cell) -> dict:
     """Fig. 4a sliding with k44 Und, then k44 = 5000 pressing in place: the figures, the
     statuses, the Unstable stop's message and StableGain(RX) after it."""
-    cell = SimCell(seed=1)
     with tempfile.TemporaryDirectory() as folder:
         trace = Path(folder) / "t.csv"
-        try:
-            robot = Robot(cell, period_ms=PERIOD, seed=1, trace_path=str(trace))
-            sliding = fig4a_motion(robot)
-            slid_until = cell.time()
-            advised = robot.stable_gain(3)
-            robot.gain(Gain.diagonal([0.01, 0.01, UND, 5000.0, 0.01, 0.01]))
-            ringing = robot.compmove(Sensor.ForceSensor, robot.peg_tip(), robot.here(), PRESS, After(3.0))
-            after = robot.stable_gain(3)
-            y0 = robot.obj("contour")[1, 3]
-            robot.close()
-        finally:
-            cell.close()
+        robot = Robot(cell, period_ms=PERIOD, seed=1, trace_path=str(trace))
+        sliding = fig4a_motion(robot)
+        slid_until = cell.time()
+        advised = robot.stable_gain(3)
+        robot.gain(Gain.diagonal([0.01, 0.01, UND, 5000.0, 0.01, 0.01]))
+        ringing = robot.compmove(Sensor.ForceSensor, robot.peg_tip(), robot.here(), PRESS, After(3.0))
+        after = robot.stable_gain(3)
+        y0 = robot.obj("contour")[1, 3]
+        robot.close()
         rows = read_compmove(trace)
     slid = [r for r in rows if float(r["t"]) <= slid_until + 1e-9]
     stops = [r["stop"] for r in rows if r["stop"]]
@@ -85,20 +89,16 @@ def test_stable_gain_on_a_rotational_axis_is_the_loop_model_s_advice(fig4a):
 
 
 @pytest.mark.parametrize("period", [1, 4, 28])
-def test_the_advice_is_a_third_of_the_critical_gain_or_less(period):
-    cell = SimCell(seed=1)
-    try:
-        robot = Robot(cell, period_ms=period, seed=1)
-        tip = robot.peg_tip()
-        for axis in (3, 4):
-            k = rotational_advice.advised_gain(robot, tip, axis, 135.0)
-            critical = rotational_advice.critical_gain(robot, tip, axis, 135.0)
-            assert 0.0 < k <= critical / stability.GAIN_MARGIN * 1.001
-        lp = rotational_advice.parameters(robot, tip, 3)
-        inertia = lp.load_mass * 1e-3 / math.radians(1.0)
-        assert 0.004 < inertia < 0.012  # about the peg's tip: the load's 0.7 kg some 0.1 m away
-    finally:
-        cell.close()
+def test_the_advice_is_a_third_of_the_critical_gain_or_less(fig4a, cell, period):
+    robot = Robot(cell, period_ms=period, seed=1)
+    tip = robot.peg_tip()
+    for axis in (3, 4):
+        k = rotational_advice.advised_gain(robot, tip, axis, 135.0)
+        critical = rotational_advice.critical_gain(robot, tip, axis, 135.0)
+        assert 0.0 < k <= critical / stability.GAIN_MARGIN * 1.001
+    lp = rotational_advice.parameters(robot, tip, 3)
+    inertia = lp.load_mass * 1e-3 / math.radians(1.0)
+    assert 0.004 < inertia < 0.012  # about the peg's tip: the load's 0.7 kg some 0.1 m away
 
 
 # ---------------------------------------------------------------- the parts, stepping nothing
@@ -124,6 +124,7 @@ def blind_follow(period: float = 0.004, gain: float = 20.0) -> orientation_follo
         push=np.array([0.0, 0.0, 1.0]),
         pivot=np.array([0.0, 0.0, -5.0]),
         pivot_flange=np.array([0.0, 0.0, 0.220, 1.0]),
+        radius=5.0,
         sharp=False,
         gain=gain,
         max_rate=13.0,
@@ -178,17 +179,31 @@ def test_the_follow_gain_overshoots_a_step_by_at_most_5_percent_within_the_margi
     assert stability.step_peak(pose, 1.0, 3.0 * k) > 1.0 + stability.FOLLOW_OVERSHOOT  # it binds
 
 
-def test_the_pivot_is_the_centre_of_the_ball_at_the_tool_s_end():
-    cell = SimCell(seed=1)
+def test_off_the_workcell_s_faces_the_face_is_the_force_s(fig4a, cell):
+    """Pressing on something the workcell does not hold (the ball 50 mm above the contour's
+    solid), the follow takes the face from the force, as without a scene."""
+    robot = Robot(cell, period_ms=PERIOD, seed=1)
+    follow = blind_follow()
+    follow.solids = robot.approach.solids
+    assert follow.solids is not None
+    above = robot.obj("contour")[:3, 3] + np.array([0.0, 30.0, 50.0])  # mm
+    flange = np.eye(4)
+    flange[:3, 3] = above * 1e-3 - follow.pivot_flange[:3]
+    force = [0.0, -math.sin(math.radians(0.5)) * 10.0, math.cos(math.radians(0.5)) * 10.0]
+    twist = follow.rate(flange, np.eye(3), force, True)
+    assert follow.normal is not None and twist[3] == pytest.approx(10.0, rel=1e-6)
+
+
+def test_the_pivot_is_the_centre_of_the_ball_at_the_tool_s_end(fig4a, cell):
+    robot = Robot(cell, period_ms=28, seed=1)
+    pivot, radius = orientation_follow.pivot_in_flange(robot)
+    tip = np.asarray(cell.equipped().tip)[:3, 3]
+    assert radius == pytest.approx(5.0)
+    assert np.allclose(tip - pivot[:3], [0.0, 0.0, 0.005])
+    robot.equip("sharp_peg")
     try:
-        robot = Robot(cell, period_ms=28, seed=1)
-        pivot, radius = orientation_follow.pivot_in_flange(robot)
-        tip = np.asarray(cell.equipped().tip)[:3, 3]
-        assert radius == pytest.approx(5.0)
-        assert np.allclose(tip - pivot[:3], [0.0, 0.0, 0.005])
-        robot.equip("sharp_peg")
         pivot, radius = orientation_follow.pivot_in_flange(robot)
         tip = np.asarray(cell.equipped().tip)[:3, 3]  # the point: a ball of 0.5 mm at it in the scene
         assert radius <= 1.0 and float(np.linalg.norm(tip - pivot[:3])) <= 1e-3
     finally:
-        cell.close()
+        robot.equip("peg")

@@ -21,6 +21,10 @@ the contact (the law itself untouched; `shaped`):
   slope does not have to be followed through a force error of ż/k;
 - the corner preview (corner_preview.py): slower near a change of face seen ahead.
 
+A rotational entry a program's K leaves Und, with a torque setpoint of 0, about an axis across
+the push, is the orientation follow's (orientation_follow.py): the tool turned to the face's
+normal, on the arm's pose rather than through the law (its K entry 0).
+
 All are documented in docs/control.md, with what they measure.
 """
 

@@ -18,9 +18,10 @@ tip: a ball turned about its centre stays where it is on the face, where one tur
 lowest point sinks into it by R·(1 − cos θ) (0.3 mm at 20° with the 5 mm ball: 40 N on the
 rigid contour). A sharp end turns about its tip.
 
-The face's normal n: the workcell's, where the backend has a scene (the signed distance's
-gradient at the ball's centre: for a ball that is the contact's normal, the face's on a face and
-rounding over an edge as the ball rolls over it); else the measured force's direction with
+The face's normal n: the workcell's, where the backend has a scene and the ball touches one of
+its faces (the signed distance's gradient at the ball's centre: for a ball that is the contact's
+normal, the face's on a face and rounding over an edge as the ball rolls over it); else (no
+scene, or something the workcell does not hold under the tool) the measured force's direction with
 friction taken out: friction acts along the sliding velocity, so the force's component along the
 path of the last SLIDE_TIME is removed before the direction is taken (NormalFilter smooths it).
 The follow acts in contact only; a normal more than MAX_ANGLE off the push (a wall ahead) is
@@ -55,6 +56,9 @@ MIN_SLIDE = 0.05  # mm the pivot must have moved over SLIDE_TIME for its directi
 SHARP_PROBE = 1.0  # mm: a sharp end looks for the face this far back from its tip
 LOCAL_ROOM = 60.0  # mm: the boxes within this of the pivot are kept, picked again at half of it
 ALONG = 0.5  # mm: a tool end's ball holds the tip when its surface passes this close to it
+# mm: the workcell's face is the one slid on when the ball's surface is this close to it; farther,
+# the tool presses on something the workcell does not hold, and the force says where its face is
+ON_FACE = 1.0
 
 
 def followed_axes(user: np.ndarray | None, setpoint: np.ndarray, push: list[float] | None) -> list[int]:
@@ -94,6 +98,7 @@ class OrientationFollow:
     push: np.ndarray  # the push, unit, compliance frame
     pivot: np.ndarray  # the point turned about, compliance frame, mm
     pivot_flange: np.ndarray  # the same, homogeneous in the flange, m
+    radius: float  # mm, the ball's (SHARP_PROBE for a sharp end: where its face is looked for)
     sharp: bool  # no ball at the end: the face is looked for SHARP_PROBE back from the tip
     gain: float  # (deg/s)/deg
     max_rate: float  # deg/s: MAX_RATE, or less where the flange would pass MAX_FLANGE_SPEED
@@ -142,11 +147,17 @@ class OrientationFollow:
         return [float(v[0]), float(v[1]), float(v[2]), w[0], w[1], w[2]]
 
     def face(self, pivot: np.ndarray, push: np.ndarray, force: np.ndarray) -> np.ndarray | None:
-        """The normal of the face slid on (unit, world, into it): the workcell's, else the force's
-        direction less its component along the sliding path."""
+        """The normal of the face slid on (unit, world, into it): the workcell's where the tool's
+        end is on one of its faces (within ON_FACE), else the force's direction less its
+        component along the sliding path."""
         if self.solids is not None:
             point = pivot + SHARP_PROBE * (-push) if self.sharp else pivot
-            return corner_preview.face_normal(self.around(point), point)
+            local = self.around(point)
+            if len(local.centres):
+                gap = float(local.distance(point[None, :] * frames.MM)[0]) / frames.MM - self.radius
+                if abs(gap) <= ON_FACE:
+                    self.normal_filter.update(None)
+                    return corner_preview.face_normal(local, point)
         slide = self.path[-1] - self.path[0]
         size = float(np.linalg.norm(slide))
         f = force
@@ -193,6 +204,7 @@ def plan(
         push=np.array(push),
         pivot=pivot,
         pivot_flange=pivot_flange,
+        radius=SHARP_PROBE if radius == 0.0 else radius,
         sharp=radius == 0.0,
         gain=stability.follow_gain(loop),
         max_rate=min(MAX_RATE, math.degrees(MAX_FLANGE_SPEED / max(float(np.linalg.norm(p)), 1e-9))),
