@@ -43,6 +43,8 @@ def fig4a(cell) -> dict:
     with tempfile.TemporaryDirectory() as folder:
         trace = Path(folder) / "t.csv"
         robot = Robot(cell, period_ms=PERIOD, seed=1, trace_path=str(trace))
+        warnings: list[str] = []
+        robot.warning_sink = warnings.append
         sliding = fig4a_motion(robot)
         slid_until = cell.time()
         advised = robot.stable_gain(3)
@@ -61,6 +63,7 @@ def fig4a(cell) -> dict:
         "stop": stops[0] if stops else "",
         "advised": advised,
         "after": after,
+        "warnings": warnings,
     }
 
 
@@ -80,6 +83,13 @@ def test_a_rotational_ringing_is_stopped_naming_the_rotational_gain_and_its_advi
     named = re.search(r"use ([0-9.e+]+) \(StableGain\(RX\)\)", stop)
     assert named is not None
     assert float(named.group(1)) == pytest.approx(fig4a["after"], rel=5e-3)
+
+
+def test_a_rotational_gain_past_the_limit_is_warned_of_at_the_touch(fig4a):
+    # the sliding run (k44 Und: the follow's) is warned of nothing; k44 = 5000 is past the limit
+    (warning,) = fig4a["warnings"]
+    assert warning.startswith("K(RX,RX) = 5000 (deg/s)/(N·m) is past the stable limit")
+    assert warning.endswith("(StableGain(RX))")
 
 
 def test_stable_gain_on_a_rotational_axis_is_the_loop_model_s_advice(fig4a):

@@ -324,7 +324,25 @@ class ForceLoop:
                     f"{limit:.3g} for this contact (about {s:.3g} N/mm at a {period:g} ms period): "
                     f"use {stability.advised_gain(self.loop, s):.3g} (StableGain({AXES[i]}))"
                 )
+        for i in self.watched:  # a rotational entry of the program's, about the compliance frame's axis
+            if i < 3 or self.matrix[i, i] <= 0.0:
+                continue
+            ref = self.ref_frame()
+            limit = rotational_advice.critical_gain(self.robot, ref, i, s)
+            if self.matrix[i, i] > limit:
+                period = self.robot.period_s * 1000
+                return (
+                    f"K({AXES[i]},{AXES[i]}) = {self.matrix[i, i]:g} (deg/s)/(N·m) is past the stable limit "
+                    f"{limit:.3g} for this contact (about {s:.3g} N/mm at a {period:g} ms period): "
+                    f"use {rotational_advice.advised_gain(self.robot, ref, i, s):.3g} (StableGain({AXES[i]}))"
+                )
         return ""
+
+    def ref_frame(self) -> np.ndarray:
+        """The compliance frame relative to the flange (4×4, mm)."""
+        ref = np.eye(4)
+        ref[:3, :3], ref[:3, 3] = self.ref_rotation, self.ref_position
+        return ref
 
     def watch(self, measured: list[float], broke: bool) -> Oscillation | None:
         """The stability guard's period: the errors of the watched axes, from the wrench as
@@ -353,8 +371,7 @@ class ForceLoop:
                 f"{stability.advised_gain(self.loop, s):.3g} (StableGain({AXES[a]}))"
             )
         else:  # rotational_advice.py: the same loop about the axis, the contact at the tool end's radius
-            ref = np.eye(4)
-            ref[:3, :3], ref[:3, 3] = self.ref_rotation, self.ref_position
+            ref = self.ref_frame()
             limit = rotational_advice.critical_gain(self.robot, ref, a, s)
             advice = (
                 f"the contact is about {s:.3g} N/mm, on which the loop allows K({AXES[a]},{AXES[a]}) "
