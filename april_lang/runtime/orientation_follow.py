@@ -59,6 +59,8 @@ ALONG = 0.5  # mm: a tool end's ball holds the tip when its surface passes this 
 # mm: the workcell's face is the one slid on when the ball's surface is this close to it; farther,
 # the tool presses on something the workcell does not hold, and the force says where its face is
 ON_FACE = 1.0
+# the point itself and the central differences of corner_preview.face_normal about it, one call
+PROBES = np.vstack([np.zeros(3), np.eye(3), -np.eye(3)]) * corner_preview.GRADIENT_STEP
 
 
 def followed_axes(user: np.ndarray | None, setpoint: np.ndarray, push: list[float] | None) -> list[int]:
@@ -110,6 +112,9 @@ class OrientationFollow:
     picked_at: np.ndarray | None = None
     normal: np.ndarray | None = None  # the face's normal last followed, world (for the tests)
 
+    def __post_init__(self) -> None:
+        self.pivot_list = [float(v) for v in self.pivot]
+
     def rate(
         self, flange: np.ndarray, rotation: np.ndarray, force: list[float], touching: bool
     ) -> list[float]:
@@ -129,22 +134,27 @@ class OrientationFollow:
         self.normal = n
         if n is None:
             return [0.0] * 6
-        a = push
-        cross = np.cross(a, n)
-        s, c = float(np.linalg.norm(cross)), float(a @ n)
-        theta = math.atan2(s, c)
+        (a0, a1, a2), (n0, n1, n2) = push.tolist(), n.tolist()  # plain floats: numpy's cross costs
+        c0, c1, c2 = a1 * n2 - a2 * n1, a2 * n0 - a0 * n2, a0 * n1 - a1 * n0  # a × n
+        s = math.sqrt(c0 * c0 + c1 * c1 + c2 * c2)
+        theta = math.atan2(s, a0 * n0 + a1 * n1 + a2 * n2)
         if theta > MAX_ANGLE or s < 1e-12:
             return [0.0] * 6
-        turn = rotation.T @ (cross / s) * math.degrees(theta) * self.gain  # deg/s, compliance axes
-        w = [0.0, 0.0, 0.0]
-        for i in self.axes:
-            w[i - 3] = float(turn[i - 3])
+        scale = math.degrees(theta) * self.gain / s
+        (r00, r01, r02), (r10, r11, r12), (r20, r21, r22) = rotation.tolist()
+        turn = (  # deg/s, compliance axes: rotationᵀ · (a × n) · scale
+            (r00 * c0 + r10 * c1 + r20 * c2) * scale,
+            (r01 * c0 + r11 * c1 + r21 * c2) * scale,
+            (r02 * c0 + r12 * c1 + r22 * c2) * scale,
+        )
+        w = [turn[i - 3] if i in self.axes else 0.0 for i in (3, 4, 5)]
         size = math.sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2])
         if size > self.max_rate:
             w = [v * self.max_rate / size for v in w]
         # the origin's velocity when the tool turns about the pivot: ω × (origin − pivot)
-        v = np.cross(np.radians(w), -self.pivot)
-        return [float(v[0]), float(v[1]), float(v[2]), w[0], w[1], w[2]]
+        w0, w1, w2 = (math.radians(v) for v in w)
+        q0, q1, q2 = (-v for v in self.pivot_list)
+        return [w1 * q2 - w2 * q1, w2 * q0 - w0 * q2, w0 * q1 - w1 * q0, w[0], w[1], w[2]]
 
     def face(self, pivot: np.ndarray, push: np.ndarray, force: np.ndarray) -> np.ndarray | None:
         """The normal of the face slid on (unit, world, into it): the workcell's where the tool's
@@ -154,10 +164,12 @@ class OrientationFollow:
             point = pivot + SHARP_PROBE * (-push) if self.sharp else pivot
             local = self.around(point)
             if len(local.centres):
-                gap = float(local.distance(point[None, :] * frames.MM)[0]) / frames.MM - self.radius
-                if abs(gap) <= ON_FACE:
+                d = local.distance((point[None, :] + PROBES) * frames.MM) / frames.MM
+                if abs(float(d[0]) - self.radius) <= ON_FACE:  # the ball on one of the workcell's faces
                     self.normal_filter.update(None)
-                    return corner_preview.face_normal(local, point)
+                    g = (d[1:4] - d[4:]) / (2.0 * corner_preview.GRADIENT_STEP)  # as face_normal
+                    size = float(np.linalg.norm(g))
+                    return None if size < 0.5 else -g / size
         slide = self.path[-1] - self.path[0]
         size = float(np.linalg.norm(slide))
         f = force
