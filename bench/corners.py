@@ -24,10 +24,13 @@ reads (the gripper set every mm where both beams are exactly d from the contour)
 With --fig4a, Fig. 4a's motion with k33 and k44 Und (K = 0.01 on x, y, ry,
 rz; fzd = 10 N, the sensor tared in the working orientation) from 15 mm above the flat start
 to y = 310 mm: the share of the sliding rows whose peg is within 1° of the face's normal,
-leaving out 5 mm before to 15 mm after each corner (goal: ≥ 90 %), and the largest tilt.
+leaving out 5 mm before to 15 mm after each corner (goal: ≥ 90 %), the largest tilt, and the
+least and largest fz after the touch; with --blind also on the cell as a backend without a
+scene (the orientation follow then takes the face from the force, and there is no landing or
+corner preview). --only leaves out the Table 1(a) runs.
 
     PYTHONPATH=. python bench/corners.py [--periods 1,4,28] [--seeds 1,2,3] [--speeds 10,40]
-        [--stable-gain] [--table1b] [--table1b-floor] [--fig4a] [--no-table1a]
+        [--stable-gain] [--table1b] [--table1b-floor] [--fig4a [--blind]] [--no-table1a | --only]
 """
 
 from __future__ import annotations
@@ -188,9 +191,9 @@ def table1b_floor(d: float, step: float = 1.0) -> dict[str, float]:
         errors, guess = [], np.array([d, 0.0])
         for y in np.arange(15.0, 298.0, step):
             guess = newton(lambda v, y=y: off(y, v), guess)
-            q = robot.solve_ik(pose(y, *guess) @ frames.inverse(ref), robot.q_set)
+            q = robot.control.solve_ik(pose(y, *guess) @ frames.inverse(ref), robot.control.q_set)
             cell.reset_joints(q)
-            errors.append(robot.prox_reader.distances(cell.read_ir())[:2] - d)
+            errors.append(robot.control.prox_reader.distances(cell.read_ir())[:2] - d)
         robot.close()
     finally:
         cell.close()
@@ -235,45 +238,65 @@ def true_distances(rows: list[dict[str, str]], contour: np.ndarray, beams: list[
     return out
 
 
-def fig4a_sliding(period: int, seed: int) -> tuple[str, dict[str, float]]:
-    """(status, figures) of Fig. 4a's motion with k33 and k44 Und, sliding along the contour."""
-    cell = SimCell(seed=seed)
+class BlindCell(SimCell):
+    """The cell as a backend without a scene: no workcell for the landing, the corner preview or
+    the orientation follow, which then takes the face's normal from the force."""
+
+    def scene(self) -> None:
+        return None
+
+
+def fig4a_sliding(period: int, seed: int, blind: bool = False) -> tuple[str, dict[str, float]]:
+    """(status, figures) of Fig. 4a's motion with k33 and k44 Und, sliding along the contour;
+    blind: on a backend without a scene (BlindCell)."""
+    cell = (BlindCell if blind else SimCell)(seed=seed)
     with tempfile.TemporaryDirectory() as folder:
         trace = Path(folder) / "t.csv"
         try:
             robot = Robot(cell, period_ms=period, seed=seed, trace_path=str(trace))
-            tip = robot.peg_tip()
-            robot.tool(tip)
-            robot.move(on_contour(robot, 10.0, 15.0))
-            robot.delay(0.5)
-            robot.tare()
-            robot.force_ref(tip)
-            robot.speed(10.0)
-            robot.tolerate(True)
-            robot.gain(Gain.diagonal([0.01, 0.01, UND, UND, 0.01, 0.01]))
-            status = robot.compmove(
-                Sensor.ForceSensor,
-                tip,
-                on_contour(robot, 310.0, 0.0),
-                Force((0, 0, 10.0, 0, 0, 0)),
-                Reached(1),
-            )
+            status = fig4a_motion(robot)
             y0 = robot.obj("contour")[1, 3]
             robot.close()
         finally:
             cell.close()
         rows = read_compmove(trace)
+    return Status(status).name, fig4a_figures(rows, y0)
+
+
+def fig4a_motion(robot: Robot) -> Status:
+    """Fig. 4a's motion with k33 and k44 Und (K = 0.01 on x, y, ry, rz; fzd = 10 N, the sensor
+    tared in the working orientation) from 15 mm above the flat start to y = 310 mm; Tolerate."""
+    tip = robot.peg_tip()
+    robot.tool(tip)
+    robot.move(on_contour(robot, 10.0, 15.0))
+    robot.delay(0.5)
+    robot.tare()
+    robot.force_ref(tip)
+    robot.speed(10.0)
+    robot.tolerate(True)
+    robot.gain(Gain.diagonal([0.01, 0.01, UND, UND, 0.01, 0.01]))
+    target = on_contour(robot, 310.0, 0.0)
+    return robot.compmove(Sensor.ForceSensor, tip, target, Force((0, 0, 10.0, 0, 0, 0)), Reached(1))
+
+
+def fig4a_figures(rows: list[dict[str, str]], y0: float) -> dict[str, float]:
+    """Fig. 4a's figures from its CompMove rows (the contour's origin at world y0, mm): the share
+    of the sliding rows within 1 deg of the face's normal (5 mm before to 15 mm after each corner
+    left out), the largest tilt there, the least and largest fz after the touch, the time."""
     y = np.array([float(r["y"]) for r in rows]) - y0
-    fz = np.array([float(r["fz"]) for r in rows])
+    t, fz = (np.array([float(r[k]) for r in rows]) for k in ("t", "fz"))
     tilt = tilt_from_normal(rows, slope_at(y))
     after = np.arange(len(rows)) >= int(np.argmax(fz > 5.0))
     clear = np.ones(len(rows), dtype=bool)
     for corner in PROFILE[1:5]:
         clear &= ~((y > corner - 5.0) & (y < corner + 15.0))
     sliding = after & clear & (y < 310.0 - 0.5)
-    return Status(status).name, {
+    return {
         "within": float(np.mean(tilt[sliding] < 1.0)),
         "largest": float(tilt[sliding].max()),
+        "least": float(fz[after].min()),
+        "peak": float(fz[after].max()),
+        "time": float(t[-1] - t[0]),
     }
 
 
@@ -313,8 +336,9 @@ def main() -> None:
     ap.add_argument("--stable-gain", action="store_true", help="also K(Z,Z) := StableGain(Z) at Speed 10")
     ap.add_argument("--table1b", action="store_true", help="also Table 1(b) at d = 10 and 20 mm")
     ap.add_argument("--fig4a", action="store_true", help="also Fig. 4a sliding with k33 and k44 Und")
-    ap.add_argument("--no-table1a", action="store_true", help="leave Table 1(a) out")
+    ap.add_argument("--no-table1a", "--only", action="store_true", help="leave Table 1(a) out")
     ap.add_argument("--table1b-floor", action="store_true", help="also a perfect follower's readings")
+    ap.add_argument("--blind", action="store_true", help="--fig4a also on a backend without a scene")
     args = ap.parse_args()
     periods = [int(p) for p in args.periods.split(",")]
     seeds = [int(s) for s in args.seeds.split(",")]
@@ -374,14 +398,20 @@ def main() -> None:
         print(
             "Fig. 4a sliding, k33 and k44 Und (goal: >= 90 % of the sliding rows within 1 deg of the normal)"
         )
-        print(f"{'period':>6} {'seed':>4} {'status':>11} {'within 1 deg':>12} {'largest deg':>11}")
-        for period in periods:
-            for seed in seeds:
-                status, got = fig4a_sliding(period, seed)
-                share = 100 * got["within"]
-                print(
-                    f"{period:4d}ms {seed:4d} {status:>11} {share:11.1f}% {got['largest']:11.2f}", flush=True
-                )
+        print(
+            f"{'cell':>6} {'period':>6} {'seed':>4} {'status':>11} {'within 1 deg':>12} {'largest deg':>11}"
+            f" {'least fz':>8} {'peak fz':>7} {'time s':>6}"
+        )
+        for blind in (False, True) if args.blind else (False,):
+            for period in periods:
+                for seed in seeds:
+                    status, got = fig4a_sliding(period, seed, blind)
+                    share, cell = 100 * got["within"], "blind" if blind else "scene"
+                    print(
+                        f"{cell:>6} {period:4d}ms {seed:4d} {status:>11} {share:11.1f}% "
+                        f"{got['largest']:11.2f} {got['least']:8.2f} {got['peak']:7.2f} {got['time']:6.1f}",
+                        flush=True,
+                    )
 
 
 if __name__ == "__main__":

@@ -21,6 +21,10 @@ the contact (the law itself untouched; `shaped`):
   slope does not have to be followed through a force error of ż/k;
 - the corner preview (corner_preview.py): slower near a change of face seen ahead.
 
+A rotational entry a program's K leaves Und, with a torque setpoint of 0, about an axis across
+the push, is the orientation follow's (orientation_follow.py): the tool turned to the face's
+normal, on the arm's pose rather than through the law (its K entry 0).
+
 All are documented in docs/control.md, with what they measure.
 """
 
@@ -31,7 +35,14 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from april_lang.runtime import corner_preview, damping, landing, stability
+from april_lang.runtime import (
+    corner_preview,
+    damping,
+    landing,
+    orientation_follow,
+    rotational_advice,
+    stability,
+)
 from april_lang.runtime.contact_estimate import TOUCH_FORCE, NormalFilter, StiffnessEstimate, SurfaceTracker
 from april_lang.runtime.contact_thresholds import CONTACT_GONE, CONTACT_GONE_MIN, CONTACT_MADE
 from april_lang.runtime.guard import Oscillation, StabilityGuard
@@ -77,6 +88,15 @@ class ForceLoop:
         self.k_force = stability.advised_gain(self.loop, self.stiffness_used)
         self.set_matrix(self.scheduled_matrix())
         self.compliant = damping.compliant_axes(self.matrix, setpoint).tolist()
+        # the default law's orientation follow (orientation_follow.py): the rotational axes a
+        # program's K leaves Und with a torque setpoint of 0, across the push, turn the tool to
+        # the face's normal; they take no nominal motion toward the target's orientation
+        push = pushing[:3] * np.array(self.compliant[:3])
+        norm = float(np.linalg.norm(push))
+        self.axis = (push / norm).tolist() if norm > 0.0 else None
+        followed = orientation_follow.followed_axes(user, setpoint, self.axis)
+        for i in followed:
+            self.compliant[i] = True
         # the translational contact axes: compliant, with a non-zero setpoint. What shapes the
         # nominal motion (the guarded approach, the landing, the tangent feed-forward, the
         # corner preview) acts on them whoever set their gain: the law, K·(Fd − Fc), is the
@@ -91,15 +111,12 @@ class ForceLoop:
             (i, need, max(CONTACT_GONE * abs(pushing[i]), CONTACT_GONE_MIN), need / CONTACT_MADE)
             for i, need in ((i, CONTACT_MADE * abs(pushing[i])) for i in contact)
         ]
-        push = pushing[:3] * np.array(self.compliant[:3])
-        norm = float(np.linalg.norm(push))
-        self.axis = (push / norm).tolist() if norm > 0.0 else None
         self.axis_array = np.array(self.axis) if self.axis is not None else None
         self.touch_force = TOUCH_FORCE * norm
         self.surface = SurfaceTracker(robot.period_s) if self.axis is not None else None
         self.normal_filter = NormalFilter(NORMAL_SMOOTHING * robot.period_s, robot.period_s)
         self.ref_rotation, self.ref_position = ref[:3, :3], ref[:3, 3]
-        watched = [i for i in range(6) if defined[i] and self.compliant[i]]
+        watched = [i for i in range(6) if defined[i] and self.compliant[i] and i not in followed]
         self.guard = StabilityGuard(watched, pushing.tolist(), robot.period_s)
         self.watched = watched
         self.touching = False
@@ -126,6 +143,11 @@ class ForceLoop:
         # bound moves on the scale of τ, 80 ms and more, and a look costs a few numpy calls
         self.preview_every = max(1, int(round(PREVIEW_EVERY / robot.period_s)))
         self.preview_count, self.preview_limit = 0, math.inf
+        self.follow: orientation_follow.OrientationFollow | None = None
+        if self.axis is not None:
+            self.follow = orientation_follow.plan(
+                robot, followed, self.axis, ref, self.loop, NORMAL_SMOOTHING * robot.period_s
+            )
 
     def speed_bound(self, stiffness: float) -> float:
         """mm/s: the correction that grows the force by LANDING_FORCE in one period."""
@@ -226,10 +248,15 @@ class ForceLoop:
         if self.landing_speed > 0.0:  # out of contact, the gap still open (pace)
             assert self.axis is not None
             w = self.landing_speed
-            return [w * self.axis[0], w * self.axis[1], w * self.axis[2], 0.0, 0.0, 0.0]
-        if not self.shaped or normal is None or not self.touching:
-            return [0.0] * 6
-        return damping.tangent_feedforward(nominal, normal, self.fed)
+            out = [w * self.axis[0], w * self.axis[1], w * self.axis[2], 0.0, 0.0, 0.0]
+        elif not self.shaped or normal is None or not self.touching:
+            out = [0.0] * 6
+        else:
+            out = damping.tangent_feedforward(nominal, normal, self.fed)
+        if self.follow is not None:
+            turn = self.follow.rate(flange, rotation, f, self.touching)
+            out = [a + b for a, b in zip(out, turn, strict=True)]
+        return out
 
     def pace(self, nominal: list[float], flange: np.ndarray) -> list[float]:
         """The nominal motion shaped for the contact, with the flange at `flange` (4×4, m). In
@@ -299,7 +326,25 @@ class ForceLoop:
                     f"{limit:.3g} for this contact (about {s:.3g} N/mm at a {period:g} ms period): "
                     f"use {stability.advised_gain(self.loop, s):.3g} (StableGain({AXES[i]}))"
                 )
+        for i in self.watched:  # a rotational entry of the program's, about the compliance frame's axis
+            if i < 3 or self.matrix[i, i] <= 0.0:
+                continue
+            ref = self.ref_frame()
+            limit = rotational_advice.critical_gain(self.robot, ref, i, s)
+            if self.matrix[i, i] > limit:
+                period = self.robot.period_s * 1000
+                return (
+                    f"K({AXES[i]},{AXES[i]}) = {self.matrix[i, i]:g} (deg/s)/(N·m) is past the stable limit "
+                    f"{limit:.3g} for this contact (about {s:.3g} N/mm at a {period:g} ms period): "
+                    f"use {rotational_advice.advised_gain(self.robot, ref, i, s):.3g} (StableGain({AXES[i]}))"
+                )
         return ""
+
+    def ref_frame(self) -> np.ndarray:
+        """The compliance frame relative to the flange (4×4, mm)."""
+        ref = np.eye(4)
+        ref[:3, :3], ref[:3, 3] = self.ref_rotation, self.ref_position
+        return ref
 
     def watch(self, measured: list[float], broke: bool) -> Oscillation | None:
         """The stability guard's period: the errors of the watched axes, from the wrench as
@@ -327,6 +372,12 @@ class ForceLoop:
                 f"< {limit:.3g} at a {self.robot.period_s * 1000:g} ms period: use "
                 f"{stability.advised_gain(self.loop, s):.3g} (StableGain({AXES[a]}))"
             )
-        else:
-            advice = f"lower K({AXES[row]},{AXES[a]}) (the loop model advises translational gains only)"
+        else:  # rotational_advice.py: the same loop about the axis, the contact at the tool end's radius
+            ref = self.ref_frame()
+            limit = rotational_advice.critical_gain(self.robot, ref, a, s)
+            advice = (
+                f"the contact is about {s:.3g} N/mm, on which the loop allows K({AXES[a]},{AXES[a]}) "
+                f"< {limit:.3g} at a {self.robot.period_s * 1000:g} ms period: use "
+                f"{rotational_advice.advised_gain(self.robot, ref, a, s):.3g} (StableGain({AXES[a]}))"
+            )
         return f"{said} with {entry}; {advice}"

@@ -33,7 +33,6 @@ from april_lang.runtime.run_outputs import RunOutputs
 from april_lang.runtime.settings import Settings
 from april_lang.runtime.trace import RunInfo, Trace, controlled_components
 from april_lang.runtime.values import (
-    AXES,
     NO_ECHO,
     Correction,
     Distances,
@@ -301,15 +300,19 @@ class Robot:
             self.contact_stiffness = force.estimate.value
 
     def stable_gain(self, axis: int) -> float:
-        """StableGain(a): the gain the loop model advises on translational axis a for the
-        contact the last force motion met (before any, the stiffest the arm can meet), at this
-        period: the default K's own value there."""
+        """StableGain(a): the gain the loop model advises on axis a for the contact the last
+        force motion met (before any, the stiffest the arm can meet), at this period: on a
+        translational axis the default K's own value there, on a rotational one the gain about
+        the force frame's axis (ForceRef; the sensor frame before any) of rotational_advice.py."""
+        from april_lang.runtime import rotational_advice
+
+        control = self.control
+        stiffness = self.contact_stiffness or control.max_contact_stiffness
         if axis >= 3:
-            raise RuntimeFault(
-                f"StableGain({AXES[axis]}): the loop model advises translational gains (X, Y, Z) only"
-            )
-        stiffness = self.contact_stiffness or self.control.max_contact_stiffness
-        return stability.advised_gain(stability.loop_parameters(self.control), stiffness)
+            ref = self.settings.force_ref_mm
+            ref = control.sensor_in_flange_mm if ref is None else ref
+            return rotational_advice.advised_gain(control, ref, axis, stiffness)
+        return stability.advised_gain(stability.loop_parameters(control), stiffness)
 
     def status(self) -> Status:
         return self.control.last_status
