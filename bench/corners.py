@@ -94,7 +94,11 @@ def table1a(period: int, seed: int, speed: float, stable_gain: bool = False) -> 
         with trace.open(newline="") as f:
             rows = [r for r in csv.DictReader(f) if r["motion"] == "CompMove"]
     t, y, fz = (np.array([float(r[k]) for r in rows]) for k in ("t", "y", "fz"))
-    return Status(status).name, figures(t - t[0], y - y0, fz)
+    got = figures(t - t[0], y - y0, fz)
+    notes = [r["note"] for r in rows if r["note"].startswith("corner preview:")]
+    got["slowed"] = float(sum("change of face ahead" in n for n in notes))  # the trace's holds
+    got["let_go"] = float(sum("again" in n for n in notes))
+    return Status(status).name, got
 
 
 def figures(t: np.ndarray, y: np.ndarray, fz: np.ndarray) -> dict[str, float]:

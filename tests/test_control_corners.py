@@ -52,6 +52,9 @@ def test_speed_40_completes_in_contact_within_four_times_the_setpoint(period):
     assert status == "EndReached"  # OverForce at 28 ms in every run before the preview
     assert got["least"] >= 0.5 and got["below"] == 0.0
     assert got["peak"] <= 4 * FD  # 24-29 N at 1 and 4 ms before
+    # the trace says where the preview slowed it: a note where each hold begins and one where
+    # it lets go (the last may still hold at the end), one hold at least per concave corner
+    assert got["slowed"] >= 3 and got["let_go"] in (got["slowed"], got["slowed"] - 1)
 
 
 @pytest.mark.parametrize("period", PERIODS)

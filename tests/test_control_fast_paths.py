@@ -120,8 +120,9 @@ def test_the_force_sensor_draws_its_noise_as_one_draw_per_read_would():
 
 
 def test_the_trace_writes_its_rows_in_batches_as_it_would_one_by_one(tmp_path):
-    """Rows across batch boundaries, a status and a stop set on the last row written, a flush in
-    the middle: each line as the contract's row, formatted alone."""
+    """Rows across batch boundaries, a status and a stop set on the last row written, a note on
+    the next row (two at once on one), a flush in the middle: each line as the contract's row,
+    formatted alone."""
     from april_lang.runtime.trace import COLUMNS, ROWS_PER_WRITE, Trace
     from april_lang.runtime.values import Force
 
@@ -134,6 +135,12 @@ def test_the_trace_writes_its_rows_in_batches_as_it_would_one_by_one(tmp_path):
     for k in range(2 * ROWS_PER_WRITE + 7):
         t, pose, wrench, q = 0.001 * k, rng.normal(size=6) * 100, rng.normal(size=6), rng.normal(size=6) * 90
         ir = None if k % 3 else np.array([12.5, 1.0e6, 3.0, 40.0, 1.0e6, 7.25])
+        note = "corner preview: 3.0 mm/s of 10.0" if k % 70 == 13 else ""
+        if note:
+            trace.note(note)
+            if k == 13:
+                trace.note("a second, on the same row")
+                note += "; a second; on the same row"
         trace.row(t, tuple(pose.tolist()), wrench, ir, None if k % 5 else 250.0, "CompMove", 41, "", q)
         status = stop = ""
         if k % 100 == 99:
@@ -147,7 +154,7 @@ def test_the_trace_writes_its_rows_in_batches_as_it_would_one_by_one(tmp_path):
         cells += [""] * 6 if ir is None else ["" if d >= 1.0e6 else f"{d:.3f}" for d in ir]
         cells += ["" if k % 5 else "250.000", "CompMove", "41", status] + [f"{v:.3f}" for v in q]
         cells += ["0.000", "0.000", "5.000", "0.000", "0.000", "0.000"] + [""] * 6  # the setpoint
-        cells += ["fz", stop.replace(",", ";")]
+        cells += ["fz", stop.replace(",", ";"), note]
         expected.append(",".join(cells))
     trace.close()
     lines = path.read_text().splitlines()

@@ -33,7 +33,7 @@ def made_rows(trace: Trace, count: int, start: int = 0) -> list[str]:
         trace.row(t, tuple(pose.tolist()), wrench, None, None, "CompMove", 41, "", q)
         cells = [f"{t:.4f}"] + [f"{v:.3f}" for v in pose] + [f"{v:.3f}" for v in wrench[:3]]
         cells += [f"{v:.4f}" for v in wrench[3:]] + [""] * 7 + ["CompMove", "41", ""]
-        cells += [f"{v:.3f}" for v in q] + SETPOINT_CELLS + [""]
+        cells += [f"{v:.3f}" for v in q] + SETPOINT_CELLS + ["", ""]  # stop, note
         lines.append(",".join(cells))
     return lines
 

@@ -53,6 +53,7 @@ if TYPE_CHECKING:
 
 BOUNCE_PEAK = 1.5  # setpoints: a contact that broke after pressing this hard bounced
 PREVIEW_EVERY = 0.004  # s: how often the corner preview looks ahead
+PREVIEW_NOTED = 0.02  # the share of the speed the preview must take off to be noted in the trace
 NORMAL_SMOOTHING = 5.0  # periods: the tracked normal's filter (contact_estimate.NormalFilter)
 STIFFNESS_STEP = 0.02  # the scheduled gain is worked out again when the estimate moves 2 %
 UNITS = ("N", "N", "N", "N·m", "N·m", "N·m")
@@ -143,6 +144,8 @@ class ForceLoop:
         # bound moves on the scale of τ, 80 ms and more, and a look costs a few numpy calls
         self.preview_every = max(1, int(round(PREVIEW_EVERY / robot.period_s)))
         self.preview_count, self.preview_limit = 0, math.inf
+        self.preview_holding = False  # the preview holds the speed down (the trace's note says when)
+        self.preview_least = math.inf  # mm/s: the least it held the speed to since it began
         self.follow: orientation_follow.OrientationFollow | None = None
         if self.axis is not None:
             self.follow = orientation_follow.plan(
@@ -298,10 +301,26 @@ class ForceLoop:
             approach = min(self.law_approach, self.approach_cap)
             self.preview_limit = self.preview.speed_limit(flange, normal, direction, speed, approach)
         limit = self.preview_limit
+        self.note_preview(limit, speed)
         if limit >= speed:
             return nominal
         s = limit / speed
         return [v * s for v in nominal]
+
+    def note_preview(self, limit: float, speed: float) -> None:
+        """The trace's note on the row where the corner preview begins holding the speed below
+        the motion's (by more than PREVIEW_NOTED) and on the row where it lets it go."""
+        trace = self.robot.trace
+        if self.preview_holding:
+            self.preview_least = min(self.preview_least, limit)
+        if not self.preview_holding and limit < speed * (1.0 - PREVIEW_NOTED):
+            self.preview_holding, self.preview_least = True, limit
+            if trace is not None:
+                trace.note(f"corner preview: {limit:.1f} mm/s of {speed:.1f} (a change of face ahead)")
+        elif self.preview_holding and limit >= speed:
+            self.preview_holding = False
+            if trace is not None:
+                trace.note(f"corner preview: {speed:.1f} mm/s again (held down to {self.preview_least:.1f})")
 
     def follow_stiffness(self) -> None:
         """The scheduled gain and the correction's bound for the estimate (the gain worked out

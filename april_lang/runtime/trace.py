@@ -11,7 +11,9 @@ motion, d_RF_d..d_LE_d (mm) for a proximity motion, empty where Und or no CompMo
 controlled: the names of the setpoint components the motion's gain (or correction) matrix
 acts on through its compliant axes, space-separated ("fz", "d_RF d_LF"; empty outside a
 CompMove), so that a plot can tell a controlled axis from a setpoint that is only written
-down; stop: on the row a safety stop ended a motion in, its message (commas made ';'). In a
+down; stop: on the row a safety stop ended a motion in, its message (commas made ';'); note:
+on a row where a part of the default law began or ended changing the motion (the corner
+preview holding the speed down, and letting it go), what it did (Trace.note). In a
 real-time run (a backend whose link_health() is not None) two more: late_ms, lost, the link's
 health as the row's period ended (LINK_COLUMNS, docs/realtime.md); a run in simulated time has
 neither, its rows the same bytes as before they existed.
@@ -71,7 +73,7 @@ COLUMNS = (
     + [f"q{i}" for i in range(1, 7)]
     + FORCE_SETPOINTS
     + DISTANCE_SETPOINTS
-    + ["controlled", "stop"]
+    + ["controlled", "stop", "note"]
 )
 HEADER = ",".join(COLUMNS) + "\n"
 LINK_HEADER = ",".join(COLUMNS + LINK_COLUMNS) + "\n"  # a real-time run's
@@ -114,6 +116,7 @@ class Trace:
         self._setpoint_of_cells: Force | Distances | None = None  # the setpoint _cells shows
         self._controlled_of_cells: np.ndarray | None = None  # and the controlled mask
         self._cells = Cells(None, "", 0, "", setpoint_cells(None, None), "", False, False)  # the last row's
+        self._note = ""  # for the next row put (note)
         if writer_process and link is not None:
             self._hand_over()
             if self.writer is not None:
@@ -167,7 +170,7 @@ class Trace:
         c = self._cells
         if c.maker is maker and c.line == line and c.motion == motion and ir is None is us:
             same = not (c.has_ir or c.has_us) and self.setpoint is self._setpoint_of_cells
-            if same and self.controlled is self._controlled_of_cells:
+            if same and self.controlled is self._controlled_of_cells and not self._note:
                 block.cells.append(c)  # a period like the one before: nearly every one
                 return
         self._put_cells(i, maker, motion, line, "", ir, us)
@@ -221,7 +224,15 @@ class Trace:
                 self._setpoint_of_cells, self._controlled_of_cells = self.setpoint, self.controlled
                 setpoint = setpoint_cells(self.setpoint, self.controlled)
             c = self._cells = Cells(maker, motion, line, status, setpoint, "", ir is not None, us is not None)
+        if self._note:  # (a row of its own: the motion's other rows keep sharing c)
+            c, self._note = c._replace(note=self._note), ""
         self.block.cells.append(c)
+
+    def note(self, message: str) -> None:
+        """Put message in the note cell of the next row: what a part of the default law began
+        or ended doing to the motion (commas made ';'); a second note before it is appended."""
+        message = message.replace(",", ";").replace("\n", " ")
+        self._note = f"{self._note}; {message}" if self._note else message
 
     def mark_status(self, status: str) -> None:
         """Set the status cell of the last row written (the period a motion ended in)."""

@@ -9,7 +9,7 @@ A row is kept in arrays made once (RowBlock), as one of two kinds:
 * a made row: its pose, wrench and joint angles already worked out (Controller.write_row).
 
 Either way its IR distances and ultrasound reading when sampled, and its cells that are not
-numbers (Cells: motion, line, status, the setpoint cells, stop). format_batch makes the text of
+numbers (Cells: motion, line, status, the setpoint cells, stop, note). format_batch makes the text of
 a batch of rows with one format operation; the numbers and the text are those of a row made
 and formatted on its own (tests/test_trace_writer.py holds them to it).
 """
@@ -30,8 +30,8 @@ FORCE_SETPOINTS = ["fx_d", "fy_d", "fz_d", "mx_d", "my_d", "mz_d"]
 DISTANCE_SETPOINTS = [f"d_{s}_d" for s in IR_SENSORS]
 
 # One row: t, the pose, the wrench; the IR cells (one string), us, motion, line, status; q1..q6;
-# the setpoint and controlled cells (one string), stop
-ROW_FORMAT = "%.4f," + "%.3f," * 6 + "%.3f,%.3f,%.3f,%.4f,%.4f,%.4f," + "%s," * 5 + "%.3f," * 6 + "%s,%s\n"
+# the setpoint and controlled cells (one string), stop, note
+ROW_FORMAT = "%.4f," + "%.3f," * 6 + "%.3f,%.3f,%.3f,%.4f,%.4f,%.4f," + "%s," * 5 + "%.3f," * 6 + "%s,%s,%s\n"
 # ... and in a real-time run the link columns after them: late_ms, lost (docs/realtime.md)
 LINK_COLUMNS = ["late_ms", "lost"]
 LINK_ROW_FORMAT = ROW_FORMAT[:-1] + ",%.3f,%d\n"
@@ -72,6 +72,7 @@ class Cells(NamedTuple):
     stop: str
     has_ir: bool  # the period sampled the IR sensors ...
     has_us: bool  # ... and the ultrasound
+    note: str = ""  # what the default law did to the motion on this row (Trace.note)
 
 
 class RowBlock:
@@ -141,7 +142,7 @@ def format_batch(batch: tuple, skip: int = 0) -> str:
             ir_cells = ",".join(_distance(d) for d in irs[i]) if c.has_ir else NOT_SAMPLED
             us_cell = _distance(uss[i]) if c.has_us else ""
             values += [times[i], *pose, *wrench, ir_cells, us_cell, c.motion, c.line, c.status, *q_deg]
-            values += [c.setpoint, c.stop]
+            values += [c.setpoint, c.stop, c.note]
             if link is not None:
                 values += [lates[i], losts[i]]
         start += count
