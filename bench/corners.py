@@ -129,19 +129,28 @@ def figures(t: np.ndarray, y: np.ndarray, fz: np.ndarray) -> dict[str, float]:
     }
 
 
+def table1b_gripper(
+    cell: SimCell, period: int, seed: int, trace: str | None = None
+) -> tuple[Robot, np.ndarray]:
+    """Table 1(b)'s start: the empty gripper 25 mm above the flat start, its ProxDef and tool
+    at ToolRef, Speed 10; (the robot, ToolRef)."""
+    robot = Robot(cell, period_ms=period, seed=seed, trace_path=trace)
+    robot.equip("none")
+    ref = robot.tool_ref()
+    robot.tool(ref)
+    robot.move(on_contour(robot, 10.0, 25.0))
+    robot.prox_def(ref)
+    robot.speed(10.0)
+    return robot, ref
+
+
 def table1b(period: int, seed: int, d: float) -> tuple[str, dict[str, float]]:
     """(status, figures) of one Table 1(b) run at distance d (mm)."""
     cell = SimCell(seed=seed)
     with tempfile.TemporaryDirectory() as folder:
         trace = Path(folder) / "t.csv"
         try:
-            robot = Robot(cell, period_ms=period, seed=seed, trace_path=str(trace))
-            robot.equip("none")
-            ref = robot.tool_ref()
-            robot.tool(ref)
-            robot.move(on_contour(robot, 10.0, 25.0))
-            robot.prox_def(ref)
-            robot.speed(10.0)
+            robot, ref = table1b_gripper(cell, period, seed, str(trace))
             robot.tolerate(True)
             setpoint = Distances((d, d, UND, UND, UND, UND))
             status = robot.compmove(Sensor.ProxSensor, ref, on_contour(robot, 300.0, d), setpoint, Reached(1))

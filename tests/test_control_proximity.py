@@ -16,7 +16,7 @@ from april_lang.runtime.compmove import CompMove
 from april_lang.runtime.proximity_bounds import MAX_ACCEL, MAX_TURN_ACCEL, CorrectionBounds, step_bounded
 from april_lang.runtime.robot import Robot
 from april_lang.runtime.values import UND, Correction, Distances, Reached, Sensor, Status
-from bench.corners import on_contour, read_compmove
+from bench.corners import on_contour, read_compmove, table1b_gripper
 from sim.simcell import SimCell
 
 D = 10.0  # mm, Table 1(b)'s first distance
@@ -55,14 +55,7 @@ def cell():
 
 
 def gripper_robot(cell: SimCell, trace: str | None = None) -> tuple[Robot, np.ndarray]:
-    robot = Robot(cell, period_ms=4, seed=1, trace_path=trace)
-    robot.equip("none")
-    ref = robot.tool_ref()
-    robot.tool(ref)
-    robot.move(on_contour(robot, 10.0, 25.0))
-    robot.prox_def(ref)
-    robot.speed(10.0)
-    return robot, ref
+    return table1b_gripper(cell, 4, 1, trace)
 
 
 def test_the_first_corner_at_4_ms_reads_under_1_n_and_keeps_d_on_the_flat(cell):
