@@ -44,7 +44,7 @@ def fig4a(cell) -> dict:
         trace = Path(folder) / "t.csv"
         robot = Robot(cell, period_ms=PERIOD, seed=1, trace_path=str(trace))
         warnings: list[str] = []
-        robot.warning_sink = warnings.append
+        robot.control.warning_sink = warnings.append
         sliding = fig4a_motion(robot)
         slid_until = cell.time()
         advised = robot.stable_gain(3)
@@ -103,10 +103,10 @@ def test_the_advice_is_a_third_of_the_critical_gain_or_less(fig4a, cell, period)
     robot = Robot(cell, period_ms=period, seed=1)
     tip = robot.peg_tip()
     for axis in (3, 4):
-        k = rotational_advice.advised_gain(robot, tip, axis, 135.0)
-        critical = rotational_advice.critical_gain(robot, tip, axis, 135.0)
+        k = rotational_advice.advised_gain(robot.control, tip, axis, 135.0)
+        critical = rotational_advice.critical_gain(robot.control, tip, axis, 135.0)
         assert 0.0 < k <= critical / stability.GAIN_MARGIN * 1.001
-    lp = rotational_advice.parameters(robot, tip, 3)
+    lp = rotational_advice.parameters(robot.control, tip, 3)
     inertia = lp.load_mass * 1e-3 / math.radians(1.0)
     assert 0.004 < inertia < 0.012  # about the peg's tip: the load's 0.7 kg some 0.1 m away
 
@@ -194,7 +194,7 @@ def test_off_the_workcell_s_faces_the_face_is_the_force_s(fig4a, cell):
     solid), the follow takes the face from the force, as without a scene."""
     robot = Robot(cell, period_ms=PERIOD, seed=1)
     follow = blind_follow()
-    follow.solids = robot.approach.solids
+    follow.solids = robot.control.approach.solids
     assert follow.solids is not None
     above = robot.obj("contour")[:3, 3] + np.array([0.0, 30.0, 50.0])  # mm
     flange = np.eye(4)
@@ -206,13 +206,13 @@ def test_off_the_workcell_s_faces_the_face_is_the_force_s(fig4a, cell):
 
 def test_the_pivot_is_the_centre_of_the_ball_at_the_tool_s_end(fig4a, cell):
     robot = Robot(cell, period_ms=28, seed=1)
-    pivot, radius = orientation_follow.pivot_in_flange(robot)
+    pivot, radius = orientation_follow.pivot_in_flange(robot.control)
     tip = np.asarray(cell.equipped().tip)[:3, 3]
     assert radius == pytest.approx(5.0)
     assert np.allclose(tip - pivot[:3], [0.0, 0.0, 0.005])
     robot.equip("sharp_peg")
     try:
-        pivot, radius = orientation_follow.pivot_in_flange(robot)
+        pivot, radius = orientation_follow.pivot_in_flange(robot.control)
         tip = np.asarray(cell.equipped().tip)[:3, 3]  # the point: a ball of 0.5 mm at it in the scene
         assert radius <= 1.0 and float(np.linalg.norm(tip - pivot[:3])) <= 1e-3
     finally:
