@@ -9,7 +9,16 @@ import ast
 from pathlib import Path
 
 RUNTIME = Path(__file__).resolve().parents[1] / "april_lang" / "runtime"
-MOTIONS = ("motions", "compmove", "force_loop", "landing", "stability", "link_stop")
+MOTIONS = (
+    "motions",
+    "compmove",
+    "force_loop",
+    "landing",
+    "stability",
+    "link_stop",
+    "orientation_follow",
+    "rotational_advice",
+)
 
 
 def imported(module: str) -> set[str]:
@@ -46,3 +55,24 @@ def test_the_controller_imports_no_motion_and_no_robot() -> None:
     below = {"controller", "settings", "over_force", "run_outputs"}
     for module in below:
         assert not imported(module) & (set(MOTIONS) | {"robot"}), module
+
+
+def test_a_controller_s_name_set_on_the_robot_is_refused() -> None:
+    """Setting robot.warning_sink (the Controller's since the split) changed nothing, silently:
+    a test's warnings went to standard error and it failed on an empty list. Now it says where."""
+    import pytest
+
+    from april_lang.runtime.robot import Robot
+    from sim.simcell import SimCell
+
+    cell = SimCell(seed=1)
+    try:
+        robot = Robot(cell, period_ms=28, seed=1)
+        with pytest.raises(AttributeError, match=r"set robot\.control\.warning_sink"):
+            robot.warning_sink = print
+        robot.contact_stiffness = 3.0  # the Robot's own: set as before
+        robot.source_line = 7  # a read-through property with a setter: the Controller's
+        assert robot.control.source_line == 7
+        robot.close()
+    finally:
+        cell.close()

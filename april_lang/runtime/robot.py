@@ -91,6 +91,15 @@ class Robot:
             self.close()
             raise
 
+    def __setattr__(self, name: str, value: object) -> None:
+        """A name the Controller holds is set there, not on the Robot: setting it here would
+        change nothing the control periods read, silently (robot.control.warning_sink)."""
+        control = self.__dict__.get("control")
+        if control is not None and name not in self.__dict__ and not hasattr(type(self), name):
+            if hasattr(control, name):
+                raise AttributeError(f"Robot.{name} is the Controller's: set robot.control.{name}")
+        object.__setattr__(self, name, value)
+
     # ================================================================ what the tools read
 
     @property
