@@ -129,7 +129,13 @@ def face_normal(solids: approach.Solids, point: np.ndarray) -> np.ndarray | None
         return None
     offsets = np.vstack([np.eye(3), -np.eye(3)]) * GRADIENT_STEP
     d = solids.distance((point[None, :] + offsets) * frames.MM) / frames.MM
-    g = (d[:3] - d[3:]) / (2.0 * GRADIENT_STEP)
+    return gradient_normal(d[:3], d[3:])
+
+
+def gradient_normal(plus: np.ndarray, minus: np.ndarray) -> np.ndarray | None:
+    """The normal into the solid (unit) from the signed distances (mm) GRADIENT_STEP along +x,
+    +y, +z and along −x, −y, −z of a point; None where the gradient is too weak to be a face's."""
+    g = (plus - minus) / (2.0 * GRADIENT_STEP)
     size = float(np.linalg.norm(g))
     return None if size < 0.5 else -g / size
 

@@ -57,6 +57,7 @@ PREVIEW_NOTED = 0.02  # the share of the speed the preview must take off to be n
 NORMAL_SMOOTHING = 5.0  # periods: the tracked normal's filter (contact_estimate.NormalFilter)
 STIFFNESS_STEP = 0.02  # the scheduled gain is worked out again when the estimate moves 2 %
 UNITS = ("N", "N", "N", "N·m", "N·m", "N·m")
+GAIN_UNITS = ("(mm/s)/N",) * 3 + ("(deg/s)/(N·m)",) * 3
 # The translational correction is bounded so that it grows the force on the contact (as
 # stiff as estimated; before a touch, the stiffest the arm can meet) by at most this much
 # in one period: the over-force check, which looks one period ahead, then stops a landing
@@ -116,6 +117,7 @@ class ForceLoop:
         self.touch_force = TOUCH_FORCE * norm
         self.surface = SurfaceTracker(robot.period_s) if self.axis is not None else None
         self.normal_filter = NormalFilter(NORMAL_SMOOTHING * robot.period_s, robot.period_s)
+        self.ref = ref  # the compliance frame relative to the flange (4×4, mm)
         self.ref_rotation, self.ref_position = ref[:3, :3], ref[:3, 3]
         watched = [i for i in range(6) if defined[i] and self.compliant[i] and i not in followed]
         self.guard = StabilityGuard(watched, pushing.tolist(), robot.period_s)
@@ -336,34 +338,30 @@ class ForceLoop:
         """On a program's own K: which entry is past the loop's limit for the contact (as
         estimated, else the stiffest the arm can meet), and what to use; "" when none is."""
         s = self.estimate.value
-        limit = stability.critical_gain(self.loop, s)
-        for i, _, _, _ in self.contact_rows:
-            if i < 3 and i not in self.auto and self.matrix[i, i] > limit:
-                period = self.robot.period_s * 1000
-                return (
-                    f"K({AXES[i]},{AXES[i]}) = {self.matrix[i, i]:g} (mm/s)/N is past the stable limit "
-                    f"{limit:.3g} for this contact (about {s:.3g} N/mm at a {period:g} ms period): "
-                    f"use {stability.advised_gain(self.loop, s):.3g} (StableGain({AXES[i]}))"
-                )
-        for i in self.watched:  # a rotational entry of the program's, about the compliance frame's axis
-            if i < 3 or self.matrix[i, i] <= 0.0:
-                continue
-            ref = self.ref_frame()
-            limit = rotational_advice.critical_gain(self.robot, ref, i, s)
+        translational = [i for i, _, _, _ in self.contact_rows if i < 3 and i not in self.auto]
+        rotational = [i for i in self.watched if i >= 3 and self.matrix[i, i] > 0.0]  # about ref's axes
+        for i in translational + rotational:
+            limit = self.critical_gain(i, s)
             if self.matrix[i, i] > limit:
                 period = self.robot.period_s * 1000
                 return (
-                    f"K({AXES[i]},{AXES[i]}) = {self.matrix[i, i]:g} (deg/s)/(N·m) is past the stable limit "
-                    f"{limit:.3g} for this contact (about {s:.3g} N/mm at a {period:g} ms period): "
-                    f"use {rotational_advice.advised_gain(self.robot, ref, i, s):.3g} (StableGain({AXES[i]}))"
+                    f"K({AXES[i]},{AXES[i]}) = {self.matrix[i, i]:g} {GAIN_UNITS[i]} is past the stable "
+                    f"limit {limit:.3g} for this contact (about {s:.3g} N/mm at a {period:g} ms period): "
+                    f"use {self.advised_gain(i, s):.3g} (StableGain({AXES[i]}))"
                 )
         return ""
 
-    def ref_frame(self) -> np.ndarray:
-        """The compliance frame relative to the flange (4×4, mm)."""
-        ref = np.eye(4)
-        ref[:3, :3], ref[:3, 3] = self.ref_rotation, self.ref_position
-        return ref
+    # the loop model's gains on axis i for a contact of s N/mm; on a rotational axis about the
+    # compliance frame's axis (rotational_advice.py: the same loop, the contact at the tool end's radius)
+    def critical_gain(self, i: int, s: float) -> float:
+        if i < 3:
+            return stability.critical_gain(self.loop, s)
+        return rotational_advice.critical_gain(self.robot, self.ref, i, s)
+
+    def advised_gain(self, i: int, s: float) -> float:
+        if i < 3:
+            return stability.advised_gain(self.loop, s)
+        return rotational_advice.advised_gain(self.robot, self.ref, i, s)
 
     def watch(self, measured: list[float], broke: bool) -> Oscillation | None:
         """The stability guard's period: the errors of the watched axes, from the wrench as
@@ -384,19 +382,9 @@ class ForceLoop:
         entry = f"K({AXES[row]},{AXES[a]}) = {self.matrix[row, a]:g}"
         said = seen.describe(UNITS[a], f"f{AXES[a].lower()}" if a < 3 else f"m{AXES[a][1:].lower()}")
         s = self.estimate.value
-        if a < 3:
-            limit = stability.critical_gain(self.loop, s)
-            advice = (
-                f"the contact is about {s:.3g} N/mm, on which the loop allows K({AXES[a]},{AXES[a]}) "
-                f"< {limit:.3g} at a {self.robot.period_s * 1000:g} ms period: use "
-                f"{stability.advised_gain(self.loop, s):.3g} (StableGain({AXES[a]}))"
-            )
-        else:  # rotational_advice.py: the same loop about the axis, the contact at the tool end's radius
-            ref = self.ref_frame()
-            limit = rotational_advice.critical_gain(self.robot, ref, a, s)
-            advice = (
-                f"the contact is about {s:.3g} N/mm, on which the loop allows K({AXES[a]},{AXES[a]}) "
-                f"< {limit:.3g} at a {self.robot.period_s * 1000:g} ms period: use "
-                f"{rotational_advice.advised_gain(self.robot, ref, a, s):.3g} (StableGain({AXES[a]}))"
-            )
+        advice = (
+            f"the contact is about {s:.3g} N/mm, on which the loop allows K({AXES[a]},{AXES[a]}) "
+            f"< {self.critical_gain(a, s):.3g} at a {self.robot.period_s * 1000:g} ms period: use "
+            f"{self.advised_gain(a, s):.3g} (StableGain({AXES[a]}))"
+        )
         return f"{said} with {entry}; {advice}"

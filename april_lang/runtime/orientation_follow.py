@@ -167,9 +167,7 @@ class OrientationFollow:
                 d = local.distance((point[None, :] + PROBES) * frames.MM) / frames.MM
                 if abs(float(d[0]) - self.radius) <= ON_FACE:  # the ball on one of the workcell's faces
                     self.normal_filter.update(None)
-                    g = (d[1:4] - d[4:]) / (2.0 * corner_preview.GRADIENT_STEP)  # as face_normal
-                    size = float(np.linalg.norm(g))
-                    return None if size < 0.5 else -g / size
+                    return corner_preview.gradient_normal(d[1:4], d[4:])
         slide = self.path[-1] - self.path[0]
         size = float(np.linalg.norm(slide))
         f = force
